@@ -1,0 +1,70 @@
+"""lmt_ros: ROS 2 Jazzy package (ament_python) and plain pip package.
+
+This file is the one place where dependencies are pinned.  ``colcon build``
+reads it through ament_python; ``pip install .[ros,test,tools]`` reads it in
+a virtual environment (where the ``ros`` extra pulls ROS 2 Jazzy from PyPI).
+In a real ROS 2 install rclpy and the message packages come from the ROS
+distribution instead, so they are an extra, not a hard requirement.
+"""
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "lmt_ros"
+
+INSTALL_REQUIRES = [
+    "numpy>=1.24,<3",
+    "numba>=0.59",
+    "pyyaml>=6",
+]
+EXTRAS = {
+    # ROS 2 Jazzy from PyPI (cp311 wheels); a colcon workspace uses the distro's.
+    "ros": [
+        "ros-jazzy-rclpy[fastrtps]>=7.1",
+        "ros-jazzy-common-interfaces>=5.3",
+    ],
+    "test": [
+        "pytest>=8",
+        "hypothesis>=6.100",
+        "scipy>=1.11",
+    ],
+    "tools": [
+        "matplotlib>=3.8",
+        "rosbags>=0.10",
+        "mcap>=1.1",
+        "mcap-ros2-support>=0.5",
+        "tqdm>=4.66",
+    ],
+}
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=["lmt_core", "lmt_core.*", "lmt_ros", "lmt_ros.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/config", glob("config/*.yaml")),
+        ("share/" + PACKAGE + "/launch", glob("launch/*.launch.py")),
+        ("share/" + PACKAGE + "/scenarios", glob("scenarios/*.yaml")),
+    ],
+    install_requires=INSTALL_REQUIRES,
+    extras_require=EXTRAS,
+    python_requires=">=3.10",
+    zip_safe=False,
+    maintainer="lmt_ros developers",
+    maintainer_email="lmt-ros@users.noreply.github.com",
+    description="Real-time local-momentum-theory rotor model for ROS 2",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "rotor_node = lmt_ros.rotor_node:main",
+            "lmt-demo = lmt_core.demo:main",
+            "lmt-validate = lmt_ros.validate:main",
+            "lmt-scenario = lmt_ros.scenario:main",
+            "lmt-record = lmt_ros.record:main",
+            "lmt-plot = lmt_ros.plot:main",
+        ],
+    },
+)
