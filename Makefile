@@ -1,0 +1,30 @@
+# Two commands for a newcomer on a fresh machine (each makes its own .venv):
+#   make run    set up, then run the rotor live on the default preset
+#   make test   set up, then run the whole test suite
+PYTHON ?= python3
+VENV   ?= .venv
+PY      = $(VENV)/bin/python
+STAMP   = $(VENV)/.installed-stamp
+
+.PHONY: run test bench venv clean
+
+venv: $(STAMP)
+
+$(STAMP): setup.py setup.cfg package.xml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[ros,test,tools]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(VENV)/bin/lmt-demo
+
+test: $(STAMP)
+	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_PYTHON_CHECK_FIELDS=1 \
+	  $(PY) -m pytest -q -p no:cacheprovider test
+
+bench: $(STAMP)
+	$(PY) tools/bench_engine.py
+
+clean:
+	rm -rf $(VENV) build install log *.egg-info

@@ -1,0 +1,28 @@
+"""lmt_core: the local momentum theory rotor engine (Azuma & Kawachi, 1979).
+
+numpy + numba only; never imports ROS.  Public API:
+
+- :class:`RotorConfig` -- the rotor and its discretisation (SI units).
+- :class:`Rotor`, :class:`RotorOutput` -- explicit state and ``step``.
+- :func:`solve_wing` -- fixed-wing LMT, Eqs. (1)-(6).
+- :func:`cylinder_ratio` -- attenuation coefficient C from the skewed vortex cylinder.
+"""
+from .config import RotorConfig
+
+__all__ = ["RotorConfig", "Rotor", "RotorOutput", "solve_wing", "cylinder_ratio", "preset_path"]
+
+
+def __getattr__(name):  # lazy: keep `import lmt_core` cheap (numba compiles on first use)
+    if name in ("Rotor", "RotorOutput"):
+        from . import rotor
+        return getattr(rotor, name)
+    if name == "solve_wing":
+        from .wing import solve_wing
+        return solve_wing
+    if name == "cylinder_ratio":
+        from .attenuation import cylinder_ratio
+        return cylinder_ratio
+    if name == "preset_path":
+        from .presets import preset_path
+        return preset_path
+    raise AttributeError(name)

@@ -1,0 +1,15 @@
+"""Shared test setup: every run gets its own ROS domain and local-only discovery."""
+import os
+import random
+import sys
+from pathlib import Path
+
+# Make the source tree importable even without an install.
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(1, 100)))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_PYTHON_CHECK_FIELDS", "1")
+os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".venv" / "numba_cache"))
