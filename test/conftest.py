@@ -12,4 +12,3 @@ if str(ROOT) not in sys.path:
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(1, 100)))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_PYTHON_CHECK_FIELDS", "1")
-os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".venv" / "numba_cache"))
