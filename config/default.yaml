@@ -26,7 +26,7 @@ rotor_node:
     azimuth_step_deg: 5.0
     cells_per_radius: 80
     field_extent: 2.0        # half width of the field, in R
-    tip_upwash_extent: 0.5   # R beyond the tip
+    tip_upwash_extent: 0.25  # R beyond the tip
     attenuation: variable
     tip_upwash: true
     v0_mode: disk_mean

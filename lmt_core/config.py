@@ -136,7 +136,7 @@ class RotorConfig:
     azimuth_step: float = 5.0 * _DEG
     cells_per_radius: int = 80
     field_extent: float = 2.0
-    tip_upwash_extent: float = 0.5
+    tip_upwash_extent: float = 0.25
     attenuation: str = "variable"
     attenuation_constant: Optional[float] = None
     tip_upwash: bool = True
