@@ -1,0 +1,522 @@
+"""Attenuation coefficient C from the semi-infinite skewed vortex cylinder.
+
+Model (Castles & De Leeuw, as used by Azuma & Kawachi 1979, "Attenuation
+Coefficients" section and Eq. 17): a semi-infinite cylinder of horizontal
+circular vortex rings of radius R = 1 (lengths in R), uniform strength per
+unit depth, ring centres on a straight line tilted aft from the vertical by
+the skew angle chi = atan(mu / lambda).  The start face (top ring) lies
+``depth`` below the rotor plane and ``depth * tan(chi)`` aft.  A rotor-plane
+station is (x = r/R, psi) with psi = 0 aft (downstream, where the cylinder
+leans) and psi = 90 deg on the advancing side.  C is the downward induced
+velocity at the station divided by the value at the centre of the same-skew
+cylinder at depth 0 (the paper's C = v / v0).
+
+Numerics.  A ring's axial velocity is closed form in the complete elliptic
+integrals K, E (computed by the AGM).  The depth integral is written in the
+axial distance l along the cylinder axis (depth s = l cos chi, aft shift
+l sin chi), which stays well conditioned up to chi -> pi/2:
+
+    C = 2 * integral_{l0}^{inf} w_ring(rho(l), l cos chi) dl,   l0 = depth / cos chi,
+
+where the factor 2 is 1 / (centre value at depth 0) -- that centre value is
+exactly 1/2 per unit axial strength for every skew (checked in the tests
+against an independent Biot-Savart quadrature).  It is done with adaptive
+Gauss-Kronrod (7/15) panels, split at the start face and at the depths where
+the station's horizontal distance to a ring centre is exactly 1 (the ring
+wire passes straight below the station; the integrand is nearly singular
+there at small depth); the tail l > l1 is mapped by l = l1 / v.
+
+For the real-time path :func:`attenuation_table` tabulates C on uniform grids
+(module constants below) and :func:`attenuation_lookup` interpolates it
+linearly in O(1).
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = [
+    "cylinder_ratio", "cylinder_ratio_scalar", "constant_attenuation",
+    "attenuation_table", "attenuation_lookup", "skew_bracket",
+    "SKEW_COUNT", "DEPTH_COUNT", "X_COUNT", "PSI_COUNT", "X_MAX", "SKEW_MAX", "DEPTH_SCALE",
+    "TABLE_VERSION",
+]
+
+# --------------------------------------------------------------------------
+# Table grids (all uniform, so a lookup is O(1))
+# --------------------------------------------------------------------------
+#: skew chi, uniform over [0, SKEW_MAX] = [0, pi/2]
+SKEW_COUNT = 31
+SKEW_MAX = 0.5 * math.pi
+#: transformed depth u = l / (l + DEPTH_SCALE), uniform over [0, 1] (u = 1: l = inf, C = 0), where
+#: l = depth / cos(chi) is the start face's distance along the cylinder axis.  At fixed l the
+#: geometry changes slowly with chi, so skew interpolation stays accurate up to chi -> pi/2;
+#: at fixed depth the aft shift depth * tan(chi) runs away there.  For chi = 0, l = depth.
+DEPTH_COUNT = 65
+DEPTH_SCALE = 0.5
+#: x = r/R, uniform over [0, X_MAX] (covers the tip-side upwash cells outside the disk)
+X_COUNT = 129
+X_MAX = 1.6
+#: psi, uniform over [0, pi] (C is even in psi)
+PSI_COUNT = 37
+
+_CODE_VERSION = "1"
+#: cache key: grids + code version
+TABLE_VERSION = (f"v{_CODE_VERSION}-s{SKEW_COUNT}-d{DEPTH_COUNT}x{DEPTH_SCALE:g}"
+                 f"-x{X_COUNT}x{X_MAX:g}-p{PSI_COUNT}")
+
+_SKEW_STEP = SKEW_MAX / (SKEW_COUNT - 1)
+_X_STEP = X_MAX / (X_COUNT - 1)
+_PSI_STEP = math.pi / (PSI_COUNT - 1)
+_U_STEP = 1.0 / (DEPTH_COUNT - 1)
+
+# Gauss-Kronrod 7/15 nodes and weights on [-1, 1] (QUADPACK qk15)
+_XGK = np.array([0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                 0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                 0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                 0.207784955007898467600689403773245, 0.0])
+_WGK = np.array([0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                 0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                 0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                 0.204432940075298892414161999234649, 0.209482141084727828012999174891714])
+_WG = np.array([0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                0.381830050505118944950369775488975, 0.417959183673469387755102040816327])
+
+_MAX_PANELS = 400
+_SKEW_EVAL_MAX = SKEW_MAX - 1e-6
+_TOL = 1e-11
+_TABLE_TOL = 1e-9  # per depth panel of a table column
+_ROOT_MAX = 1e3   # rings this far down the axis are too deep to need a breakpoint
+
+
+# --------------------------------------------------------------------------
+# Kernels
+# --------------------------------------------------------------------------
+@njit(cache=True)
+def _elliptic_ke(m, mc):
+    """Complete elliptic integrals K(m), E(m) by the AGM; mc = 1 - m given accurately."""
+    a = 1.0
+    b = math.sqrt(mc)
+    c2 = m
+    total = 0.5 * c2
+    power = 0.5
+    for _ in range(40):
+        c = 0.5 * (a - b)
+        an = 0.5 * (a + b)
+        b = math.sqrt(a * b)
+        a = an
+        power *= 2.0
+        total += power * c * c
+        if abs(c) <= 1e-16 * a:
+            break
+    k = 0.5 * math.pi / a
+    return k, k * (1.0 - total)
+
+
+@njit(cache=True)
+def _ring_axial(rho, z):
+    """Axial velocity of a vortex ring, radius 1, circulation 1, at radial distance rho and height z."""
+    p2 = (1.0 + rho) * (1.0 + rho) + z * z
+    q2 = (1.0 - rho) * (1.0 - rho) + z * z
+    if q2 < 1e-300:
+        q2 = 1e-300
+    mc = q2 / p2
+    m = 4.0 * rho / p2
+    k, e = _elliptic_ke(m, mc)
+    return (k + ((1.0 - rho) * (1.0 + rho) - z * z) / q2 * e) / (2.0 * math.pi * math.sqrt(p2))
+
+
+@njit(cache=True)
+def _integrand(ell, xc, ys, sn, cs):
+    """w_ring of the ring at axial distance ell, for the station (xc aft, ys lateral)."""
+    dx = xc - ell * sn
+    rho = math.sqrt(dx * dx + ys * ys)
+    return _ring_axial(rho, ell * cs)
+
+
+@njit(cache=True)
+def _gk15_full(lo, hi, tail, ell1, xc, ys, sn, cs):
+    """Gauss-Kronrod 15 on [lo, hi] (value, |K15 - G7|); tail: ell = ell1 / t, d ell = ell1 / t^2 dt."""
+    # Gauss 7 nodes are the odd Kronrod indices 1, 3, 5 and the centre (index 7).
+    half = 0.5 * (hi - lo)
+    mid = 0.5 * (hi + lo)
+    kron = 0.0
+    gauss = 0.0
+    for i in range(8):
+        for sgn in range(2 if i < 7 else 1):
+            t = mid + half * _XGK[i] if sgn == 0 else mid - half * _XGK[i]
+            if tail:
+                if t <= 0.0:
+                    f = 0.0
+                else:
+                    ell = ell1 / t
+                    f = _integrand(ell, xc, ys, sn, cs) * ell1 / (t * t)
+            else:
+                f = _integrand(t, xc, ys, sn, cs)
+            kron += _WGK[i] * f
+            if i == 1:
+                gauss += _WG[0] * f
+            elif i == 3:
+                gauss += _WG[1] * f
+            elif i == 5:
+                gauss += _WG[2] * f
+            elif i == 7:
+                gauss += _WG[3] * f
+    return kron * half, abs(kron - gauss) * half
+
+
+@njit(cache=True)
+def _integrate(ell_lo, ell_hi, xc, ys, sn, cs, tol):
+    """integral of w_ring over ell in [ell_lo, ell_hi] (ell_hi may be inf), adaptive GK15."""
+    lo = np.empty(_MAX_PANELS)
+    hi = np.empty(_MAX_PANELS)
+    val = np.empty(_MAX_PANELS)
+    err = np.empty(_MAX_PANELS)
+    kind = np.zeros(_MAX_PANELS, dtype=np.bool_)
+    # breakpoints: where the ring wire passes straight below the station (rho = 1)
+    bp = np.empty(4)
+    nb = 0
+    bp[nb] = ell_lo
+    nb += 1
+    if sn > 0.0 and abs(ys) < 1.0:
+        root = math.sqrt((1.0 - ys) * (1.0 + ys))
+        for sgn in (-1.0, 1.0):
+            r = (xc + sgn * root) / sn
+            if r > ell_lo and r < ell_hi and r < _ROOT_MAX:
+                bp[nb] = r
+                nb += 1
+    # sort (at most 3)
+    for i in range(nb):
+        for j in range(i + 1, nb):
+            if bp[j] < bp[i]:
+                tmp = bp[i]
+                bp[i] = bp[j]
+                bp[j] = tmp
+    infinite = not (ell_hi < np.inf)
+    ell1 = bp[nb - 1] + 2.0
+    if not infinite:
+        if ell_hi < ell1:
+            ell1 = ell_hi
+    n = 0
+    for i in range(nb):
+        a = bp[i]
+        b = bp[i + 1] if i + 1 < nb else ell1
+        if b > a:
+            lo[n] = a
+            hi[n] = b
+            kind[n] = False
+            v, e = _gk15_full(a, b, False, 0.0, xc, ys, sn, cs)
+            val[n] = v
+            err[n] = e
+            n += 1
+    if infinite:
+        lo[n] = 0.0
+        hi[n] = 1.0
+        kind[n] = True
+        v, e = _gk15_full(0.0, 1.0, True, ell1, xc, ys, sn, cs)
+        val[n] = v
+        err[n] = e
+        n += 1
+    elif ell_hi > ell1:
+        lo[n] = ell1
+        hi[n] = ell_hi
+        kind[n] = False
+        v, e = _gk15_full(ell1, ell_hi, False, 0.0, xc, ys, sn, cs)
+        val[n] = v
+        err[n] = e
+        n += 1
+    while n < _MAX_PANELS:
+        total = 0.0
+        worst = 0
+        for i in range(n):
+            total += err[i]
+            if err[i] > err[worst]:
+                worst = i
+        if total <= tol:
+            break
+        a = lo[worst]
+        b = hi[worst]
+        mid = 0.5 * (a + b)
+        if not (mid > a and mid < b):
+            err[worst] = 0.0
+            continue
+        t = kind[worst]
+        v1, e1 = _gk15_full(a, mid, t, ell1, xc, ys, sn, cs)
+        v2, e2 = _gk15_full(mid, b, t, ell1, xc, ys, sn, cs)
+        hi[worst] = mid
+        val[worst] = v1
+        err[worst] = e1
+        lo[n] = mid
+        hi[n] = b
+        kind[n] = t
+        val[n] = v2
+        err[n] = e2
+        n += 1
+    total = 0.0
+    for i in range(n):
+        total += val[i]
+    return total
+
+
+@njit(cache=True)
+def cylinder_ratio_scalar(x, psi, depth, skew):
+    """Attenuation coefficient C (paper's v / v0) of the skewed vortex cylinder at one station.
+
+    x = r/R >= 0, psi (rad, 0 aft), depth = z/R of the start face >= 0,
+    skew chi in [0, pi/2).  Returns nan for arguments outside those ranges.
+    """
+    if not (x >= 0.0 and depth >= 0.0 and skew >= 0.0 and skew < 0.5 * math.pi
+            and math.isfinite(x) and math.isfinite(psi) and math.isfinite(depth)):
+        return math.nan
+    sn = math.sin(skew)
+    cs = math.cos(skew)
+    xc = x * math.cos(psi)
+    ys = x * math.sin(psi)
+    ell0 = depth / cs
+    if not (ell0 < 1e300):
+        return 0.0
+    return 2.0 * _integrate(ell0, np.inf, xc, ys, sn, cs, 0.5 * _TOL)
+
+
+@njit(cache=True)
+def _ratio_array(x, psi, depth, skew, out):
+    for i in range(out.shape[0]):
+        out[i] = cylinder_ratio_scalar(x[i], psi[i], depth[i], skew[i])
+
+
+def _check_range(name, values, low, high, high_open=False):
+    values = np.asarray(values, dtype=float)
+    bad = ~np.isfinite(values) | (values < low) | ((values >= high) if high_open else (values > high))
+    if np.any(bad):
+        value = values[bad].ravel()[0]
+        upper = ")" if high_open else "]"
+        raise ValueError(f"{name}: {value!r} is outside the allowed range [{low:g}, {high:g}{upper}")
+    return values
+
+
+def cylinder_ratio(x, psi, depth, skew):
+    """C(x, psi, depth, skew): attenuation coefficient from the skewed vortex cylinder.
+
+    Broadcasts over array arguments (float64 result; a 0-d input gives a float).
+
+    x : r/R >= 0 (x > 1 is outside the disk), psi : azimuth, rad (0 aft, pi/2
+    advancing), depth : z/R of the cylinder's start face, >= 0, skew : chi =
+    atan(mu / lambda) in [0, pi/2).  On the axis of the straight cylinder
+    C = 1 - d / sqrt(1 + d^2).  Relative accuracy about 1e-9 away from the
+    cylinder's own wall (x = 1 at depth 0).
+    """
+    x = _check_range("x", x, 0.0, np.inf)
+    psi = np.asarray(psi, dtype=float)
+    if not np.all(np.isfinite(psi)):
+        raise ValueError(f"psi: {psi[~np.isfinite(psi)].ravel()[0]!r} is not allowed; must be finite (rad)")
+    depth = _check_range("depth", depth, 0.0, np.inf)
+    skew = _check_range("skew", skew, 0.0, 0.5 * math.pi, high_open=True)
+    bx, bp, bd, bs = np.broadcast_arrays(x, psi, depth, skew)
+    shape = bx.shape
+    out = np.empty(bx.size)
+    _ratio_array(np.ascontiguousarray(bx).ravel(), np.ascontiguousarray(bp).ravel(),
+                 np.ascontiguousarray(bd).ravel(), np.ascontiguousarray(bs).ravel(), out)
+    if shape == ():
+        return float(out[0])
+    return out.reshape(shape)
+
+
+def constant_attenuation(inflow_ratio: float, advance_ratio: float, blades: int) -> float:
+    """Constant attenuation coefficient C of Eq. (17).
+
+    C = v / v0 at x = 3/4 (psi = 90 deg in forward flight) of the cylinder whose
+    start face has moved z/R = 2 pi lambda / b down (one blade passage) with
+    skew chi = atan(mu / lambda).  inflow_ratio lambda > 0, advance_ratio mu >= 0,
+    blades b >= 1.
+    """
+    if not (math.isfinite(inflow_ratio) and inflow_ratio > 0.0):
+        raise ValueError(f"inflow_ratio: {inflow_ratio!r} is outside the allowed range (0, inf)")
+    if not (math.isfinite(advance_ratio) and advance_ratio >= 0.0):
+        raise ValueError(f"advance_ratio: {advance_ratio!r} is outside the allowed range [0, inf)")
+    if isinstance(blades, bool) or int(blades) != blades or blades < 1:
+        raise ValueError(f"blades: {blades!r} is not allowed; must be an integer >= 1")
+    depth = 2.0 * math.pi * inflow_ratio / int(blades)
+    skew = math.atan2(advance_ratio, inflow_ratio)
+    return float(cylinder_ratio_scalar(0.75, 0.5 * math.pi, depth, skew))
+
+
+# --------------------------------------------------------------------------
+# Table for the real-time path
+# --------------------------------------------------------------------------
+@njit(cache=True)
+def _node_length(m):
+    u = m * _U_STEP
+    if m >= DEPTH_COUNT - 1:
+        return np.inf
+    return DEPTH_SCALE * u / (1.0 - u)
+
+
+@njit(cache=True, parallel=True)
+def _build_table(out):
+    n_columns = SKEW_COUNT * X_COUNT * PSI_COUNT
+    for column in prange(n_columns):
+        k = column // (X_COUNT * PSI_COUNT)
+        rest = column % (X_COUNT * PSI_COUNT)
+        i = rest // PSI_COUNT
+        j = rest % PSI_COUNT
+        skew = k * _SKEW_STEP
+        x = i * _X_STEP
+        psi = j * _PSI_STEP
+        if k == 0 and j > 0:
+            continue  # axisymmetric; filled below from psi = 0
+        if skew > _SKEW_EVAL_MAX:
+            skew = _SKEW_EVAL_MAX   # chi = pi/2 slice: the limit chi -> pi/2 at fixed l
+        sn = math.sin(skew)
+        cs = math.cos(skew)
+        xc = x * math.cos(psi)
+        ys = x * math.sin(psi)
+        out[k, DEPTH_COUNT - 1, i, j] = 0.0
+        acc = 0.0
+        upper = np.inf
+        for m in range(DEPTH_COUNT - 2, -1, -1):
+            ell = _node_length(m)
+            acc += 2.0 * _integrate(ell, upper, xc, ys, sn, cs, _TABLE_TOL)
+            out[k, m, i, j] = acc
+            upper = ell
+    for i in range(X_COUNT):
+        for j in range(1, PSI_COUNT):
+            for m in range(DEPTH_COUNT):
+                out[0, m, i, j] = out[0, m, i, 0]
+
+
+def _cache_path() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "lmt_ros" / f"attenuation_{TABLE_VERSION}.npy"
+
+
+_TABLE = None
+
+
+def attenuation_table() -> np.ndarray:
+    """C tabulated on the module grids, float32, shape (SKEW_COUNT, DEPTH_COUNT, X_COUNT, PSI_COUNT).
+
+    Index [k, m, i, j] is skew chi_k = k * SKEW_MAX / (SKEW_COUNT - 1), transformed axial
+    distance u = m / (DEPTH_COUNT - 1) (l = DEPTH_SCALE u / (1 - u), depth = l cos chi_k),
+    x = i * X_MAX / (X_COUNT - 1), psi = j * pi / (PSI_COUNT - 1).  The chi = pi/2 slice is
+    the limit chi -> pi/2 at fixed l (evaluated at pi/2 - 1e-6).  Cached in memory and on disk
+    ($XDG_CACHE_HOME or ~/.cache, lmt_ros/attenuation_<TABLE_VERSION>.npy, written
+    atomically); computed when the cache cannot be read or written.
+    """
+    global _TABLE
+    if _TABLE is not None:
+        return _TABLE
+    path = _cache_path()
+    shape = (SKEW_COUNT, DEPTH_COUNT, X_COUNT, PSI_COUNT)
+    try:
+        table = np.load(path, allow_pickle=False)
+        if table.shape == shape and table.dtype == np.float32 and np.all(np.isfinite(table)):
+            table.setflags(write=False)
+            _TABLE = table
+            return table
+    except (OSError, ValueError):
+        pass
+    build = np.zeros(shape)
+    _build_table(build)
+    table = build.astype(np.float32)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                np.save(handle, table, allow_pickle=False)
+            os.replace(tmp, path)
+        except BaseException:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+            raise
+    except OSError:
+        pass
+    table.setflags(write=False)
+    _TABLE = table
+    return table
+
+
+@njit(cache=True)
+def skew_bracket(skew):
+    """(index, weight) of skew chi between table slices index and index + 1 (chi clamped to [0, pi/2])."""
+    f = skew / _SKEW_STEP
+    if not (f > 0.0):
+        return 0, 0.0
+    index = int(f)
+    if index >= SKEW_COUNT - 1:
+        return SKEW_COUNT - 2, 1.0
+    return index, f - index
+
+
+@njit(cache=True)
+def attenuation_lookup(table, skew_index, skew_weight, x, psi, depth):
+    """C(x, psi, depth, chi) by linear interpolation of :func:`attenuation_table`.
+
+    (skew_index, skew_weight) from :func:`skew_bracket` (chi = (index + weight) *
+    SKEW_MAX / (SKEW_COUNT - 1)); x clamped to [0, X_MAX]; |psi| wrapped into
+    [0, pi]; depth clamped to >= 0 and mapped to u = l / (l + DEPTH_SCALE),
+    l = depth / cos(chi), which covers [0, inf) (u = 1 holds C = 0).
+    Interpolation is linear in chi, u, x and psi (16 table reads).
+    """
+    # x
+    fx = x / _X_STEP
+    if not (fx > 0.0):
+        fx = 0.0
+    i = int(fx)
+    if i >= X_COUNT - 1:
+        i = X_COUNT - 2
+        wx = 1.0
+    else:
+        wx = fx - i
+    # psi
+    p = abs(psi) % (2.0 * math.pi)
+    if p > math.pi:
+        p = 2.0 * math.pi - p
+    fp = p / _PSI_STEP
+    j = int(fp)
+    if j >= PSI_COUNT - 1:
+        j = PSI_COUNT - 2
+        wp = 1.0
+    else:
+        wp = fp - j
+    # depth -> axial distance of the start face, l = depth / cos(chi), u = l / (l + DEPTH_SCALE)
+    d = depth if depth > 0.0 else 0.0
+    if d > 0.0:
+        cs = math.cos((skew_index + skew_weight) * _SKEW_STEP)
+        if cs > 0.0:
+            ell = d / cs
+            fu = ell / (ell + DEPTH_SCALE) / _U_STEP
+        else:
+            fu = DEPTH_COUNT - 1.0
+    else:
+        fu = 0.0
+    if not (fu < DEPTH_COUNT - 1):   # also inf / nan
+        fu = DEPTH_COUNT - 1.0
+    m = int(fu)
+    if m >= DEPTH_COUNT - 1:
+        m = DEPTH_COUNT - 2
+    wu = fu - m
+    result = 0.0
+    for dk in range(2):
+        wk = skew_weight if dk == 1 else 1.0 - skew_weight
+        if wk == 0.0:
+            continue
+        k = skew_index + dk
+        acc = 0.0
+        for dm in range(2):
+            wm = wu if dm == 1 else 1.0 - wu
+            a00 = table[k, m + dm, i, j]
+            a01 = table[k, m + dm, i, j + 1]
+            a10 = table[k, m + dm, i + 1, j]
+            a11 = table[k, m + dm, i + 1, j + 1]
+            acc += wm * ((1.0 - wx) * ((1.0 - wp) * a00 + wp * a01) + wx * ((1.0 - wp) * a10 + wp * a11))
+        result += wk * acc
+    return result
