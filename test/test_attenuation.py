@@ -157,11 +157,11 @@ def _lookup_errors(table, rng, count, skew_max, depth_min, x_max=0.95):
 def test_table_lookup_error(table):
     """Lookup vs cylinder_ratio, x <= 0.95, random stations, depth 0.01 .. 5.
 
-    Measured (3000 samples each): max error 2.0e-3 for chi <= 30 deg, 2.6e-3 to
-    45 deg, 2.3e-3 to 4.1e-3 to 60 deg (worst next to the start ring's wire near the rim);
-    2.9e-3 to 75 deg at depth >= 0.05.  Up to 89 deg the 99th percentile is
-    1.8e-3 but single stations just above the start ring's wire reach 0.036
-    (the field there has a feature of width ~depth that no grid of this size resolves).
+    Measured (3000 samples each, table 31 x 65 x 129 x 37): max error 9.8e-4 for
+    chi = 0, 8.5e-4 to 30 deg, 7.5e-4 to 45 deg, 2.8e-3 to 60 deg, 9e-3 to 75 deg
+    (worst next to the start ring's wire, at small depth); up to 89 deg the 99th
+    percentile is 1.5e-3 but single stations just above the start ring's wire
+    reach 0.036 (a feature of width ~depth that no grid of this size resolves).
     """
     rng = np.random.default_rng(7)
     assert _lookup_errors(table, rng, 1500, math.radians(45.0), 0.01).max() < 3e-3
