@@ -1,10 +1,10 @@
-# Tiny preset for tests and quick trials: a small two-bladed rotor at a coarse
+# Tiny preset for tests and quick trials: a small three-bladed rotor at a coarse
 # resolution (n = 6, delta psi = 30 deg, cells of R/8 -> a 32 x 32 image), so
 # a second of real time costs a few milliseconds.  Not a real rotor.
-rotor_node:
+/**/rotor_node:            # any namespace (ros2 run ... -r __ns:=/main_rotor)
   ros__parameters:
     radius: 1.0              # m
-    blades: 2
+    blades: 3                # b > 2, so the tip-path plane (beta1c, beta1s) is defined
     chord: 0.08              # m
     twist_deg: -8.0
     root_cutout: 0.15

@@ -541,6 +541,11 @@ def main(args=None) -> int:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # rclpy race: the signal handler shut the context down while the executor was
+        # building its wait set ("failed to initialize wait set") -- that is a shutdown too
+        if rclpy.ok():
+            raise
     except (ValueError, rclpy.exceptions.ParameterException) as exc:
         # a bad preset / parameter at start-up: say why and exit non-zero
         rclpy.logging.get_logger("rotor_node").fatal(f"cannot start: {exc}")
