@@ -53,6 +53,9 @@ FIELD_SPECS: dict[str, FieldSpec] = {
     "chord": FieldSpec("blade chord c (constant along the span)", "m", 0.0, 10.0, low_open=True),
     "twist": FieldSpec("linear blade twist theta_tw: theta = theta0 + theta_tw (x - 0.75)", "rad",
                        -40 * _DEG, 40 * _DEG),
+    "twist_law": FieldSpec("twist law: linear (theta0 + theta_tw (x - 0.75)) or ideal "
+                           "(theta0 * 0.75 / x, momentum theory's uniform-inflow twist; "
+                           "twist is then unused)", "", choices=("linear", "ideal")),
     "root_cutout": FieldSpec("root cutout x_r = r_root / R (no lift inboard)", "", 0.0, 0.6, high_open=True),
     "omega": FieldSpec("rotor speed Omega relative to the hub", "rad/s", 0.0, 5000.0, low_open=True),
     "lift_slope": FieldSpec("section lift-curve slope a", "1/rad", 0.0, 8.0, low_open=True),
@@ -118,6 +121,7 @@ class RotorConfig:
     blades: int = 4
     chord: float = 0.417
     twist: float = -8.3 * _DEG
+    twist_law: str = "linear"
     root_cutout: float = 0.15
     omega: float = 23.14
     lift_slope: float = 5.73

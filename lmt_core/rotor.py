@@ -43,7 +43,7 @@ from .flapping import newmark_step
 __all__ = ["Rotor", "RotorOutput"]
 
 # ---- parameter vector ------------------------------------------------------
-(P_R, P_B, P_CHORD, P_TWIST, P_XR, P_OMEGA, P_A, P_CD0, P_RHO, P_XB, P_KB, P_PRECONE, P_I, P_M,
+(P_R, P_B, P_CHORD, P_IDEAL, P_XR, P_OMEGA, P_A, P_CD0, P_RHO, P_XB, P_KB, P_PRECONE, P_I, P_M,
  P_S, P_FLAP, P_DPSI, P_DT, P_CELL, P_GRID, P_CPR, P_NTIP, P_OUTER, P_VARIABLE, P_C_FIXED,
  P_TIPUP, P_V0MOM, P_MODEL, P_DAMP, P_TP, P_SIGN, N_PAR) = range(32)
 
@@ -94,8 +94,9 @@ class RotorOutput:
 
 
 @njit(cache=True)
-def _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
-             beta, beta_dot, beta_ddot, flap_force,
+def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+             tip_factor, table,
+             beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
              inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
              field_v, field_t, field_d, scratch_index, scratch_value, scratch_seg,
              seg_sum, seg_count, out):
@@ -147,8 +148,12 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
     damping = par[P_DAMP] * om / omega
     for k in range(b):
         if flap_free:
+            # F_{n+1} extrapolated from F_n, F_{n-1} (the trapezoid then averages
+            # the true F_n with it: second order)
+            held = 2.0 * flap_force[k] - flap_force_prev[k]
+            flap_force_prev[k] = flap_force[k]
             beta[k], beta_dot[k], beta_ddot[k] = newmark_step(
-                beta[k], beta_dot[k], beta_ddot[k], flap_force[k], inertia, damping, stiffness, dt)
+                beta[k], beta_dot[k], beta_ddot[k], held, inertia, damping, stiffness, dt)
         else:
             beta[k] = precone
             beta_dot[k] = 0.0
@@ -243,7 +248,7 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
                     continue
                 up = (w + beta[k] * (u * cp + v * sp) + R * x_mid[i] * (q * cp - p * sp)
                       + R * (x_mid[i] - xb) * beta_dot[k])
-                th = (inputs[U_TH0] + par[P_TWIST] * (x_mid[i] - 0.75) + inputs[U_TH1C] * cp
+                th = (inputs[U_TH0] * pitch_scale[i] + pitch_offset[i] + inputs[U_TH1C] * cp
                       + inputs[U_TH1S] * sp)
                 kk = half_rho_ca * ut * dr * math.cos(beta[k])
                 t0 += kk * (ut * th - up)
@@ -259,7 +264,7 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
         for i in range(n):
             normal[i] = (w + beta[k] * (u * cp + v * sp) + R * x_mid[i] * (q * cp - p * sp)
                          + R * (x_mid[i] - xb) * beta_dot[k])
-            pitch[i] = (inputs[U_TH0] + par[P_TWIST] * (x_mid[i] - 0.75) + inputs[U_TH1C] * cp
+            pitch[i] = (inputs[U_TH0] * pitch_scale[i] + pitch_offset[i] + inputs[U_TH1C] * cp
                         + inputs[U_TH1S] * sp)
         count = 0
         if model == 0:
@@ -432,15 +437,17 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
 
 
 @njit(cache=True)
-def _run(steps, par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
-         beta, beta_dot, beta_ddot, flap_force,
+def _run(steps, par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+         tip_factor, table,
+         beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
          inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
          field_v, field_t, field_d, scratch_index, scratch_value, scratch_seg,
          seg_sum, seg_count, out, out_rows, beta_rows, beta_dot_rows):
     """``steps`` increments with constant inputs; row j of the outputs is step j."""
     for j in range(steps):
-        _advance(par, st, inputs, edges, x_mid, x_seg, ax, a1, tip_factor, table,
-                 beta, beta_dot, beta_ddot, flap_force,
+        _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+                 tip_factor, table,
+                 beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
                  inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch,
                  tip_upwash, field_v, field_t, field_d, scratch_index, scratch_value,
                  scratch_seg, seg_sum, seg_count, out)
@@ -477,6 +484,8 @@ class Rotor:
         self._grid = 2 * int(math.ceil(cfg.field_extent * cfg.cells_per_radius))
         self._table = _att.attenuation_table()
         self._par = np.zeros(N_PAR)
+        self._pitch_scale = np.ones(n)
+        self._pitch_offset = np.zeros(n)
         self._fill_parameters()
         self._st = np.zeros(N_STATE)
         self._inputs = np.zeros(N_IN)
@@ -484,6 +493,7 @@ class Rotor:
         self._beta_dot = np.zeros(b)
         self._beta_ddot = np.zeros(b)
         self._flap_force = np.zeros(b)
+        self._flap_force_prev = np.zeros(b)
         self._inflow = np.zeros((b, n))
         self._airload = np.zeros((b, n))
         self._dv = np.zeros((b, n))
@@ -518,7 +528,14 @@ class Rotor:
         par[P_R] = cfg.radius
         par[P_B] = cfg.blades
         par[P_CHORD] = cfg.chord
-        par[P_TWIST] = cfg.twist
+        par[P_IDEAL] = 1.0 if cfg.twist_law == "ideal" else 0.0
+        # pitch of segment i: theta0 * scale_i + offset_i (+ cyclic)
+        if cfg.twist_law == "ideal":
+            self._pitch_scale[:] = 0.75 / self._x_mid
+            self._pitch_offset[:] = 0.0
+        else:
+            self._pitch_scale[:] = 1.0
+            self._pitch_offset[:] = cfg.twist * (self._x_mid - 0.75)
         par[P_XR] = cfg.root_cutout
         par[P_OMEGA] = cfg.omega
         par[P_A] = cfg.lift_slope
@@ -571,6 +588,7 @@ class Rotor:
         self._beta[:] = self._config.precone
         self._beta_dot[:] = 0.0
         self._flap_force[:] = self._config.flap_spring * self._config.precone
+        self._flap_force_prev[:] = self._flap_force
         inertia = self._par[P_I]
         stiffness = self._par[P_M] * self._config.omega ** 2 + self._config.flap_spring
         self._beta_ddot[:] = ((self._flap_force - stiffness * self._beta) / inertia
@@ -612,9 +630,9 @@ class Rotor:
 
     def _kernel_arrays(self):
         return (self._par, self._st, self._inputs, self._edges, self._x_mid, self._x_seg,
-                self._ax, self._a1,
+                self._pitch_scale, self._pitch_offset, self._ax, self._a1,
                 self._tip_factor, self._table, self._beta, self._beta_dot, self._beta_ddot,
-                self._flap_force, self._inflow, self._airload, self._dv, self._v_own,
+                self._flap_force, self._flap_force_prev, self._inflow, self._airload, self._dv, self._v_own,
                 self._v_field, self._phi, self._reversed, self._normal, self._pitch,
                 self._tip_upwash, self._field_v, self._field_t, self._field_d,
                 self._scratch_index, self._scratch_value, self._scratch_seg, self._seg_sum,
