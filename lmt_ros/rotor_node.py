@@ -294,7 +294,7 @@ class RotorNode(Node):
         if self._pub_clock is not None:
             self._pub_clock.publish(ClockMsg(clock=_stamp(ns)))
         self._publish_loads(out, -1, _stamp(ns))
-        if self._image_rate > 0.0:
+        if self._image_rate > 0.0 and self._pub_image.get_subscription_count():
             self._publish_image(_stamp(ns))
 
     def _on_tick(self) -> None:
@@ -333,9 +333,11 @@ class RotorNode(Node):
             if t - self._last_loads_t >= period - half:
                 self._last_loads_t = t
                 self._publish_loads(out, i, _stamp(epoch + round(t * 1e9)))
-        if self._image_rate > 0.0 and self._model_time - self._last_image_t >= 1.0 / self._image_rate - half:
+        if (self._image_rate > 0.0
+                and self._model_time - self._last_image_t >= 1.0 / self._image_rate - half):
             self._last_image_t = self._model_time
-            self._publish_image(_stamp(epoch + round(self._model_time * 1e9)))
+            if self._pub_image.get_subscription_count():   # no subscriber: skip the render
+                self._publish_image(_stamp(epoch + round(self._model_time * 1e9)))
         self._tick_max = max(self._tick_max, time.perf_counter() - tick0)
         lag = (self.get_clock().now().nanoseconds - self._epoch_ns) * 1e-9 - self._model_time
         if lag > self._max_lag:

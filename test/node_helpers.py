@@ -1,0 +1,229 @@
+"""Helpers for the node tests: a tiny rotor, an in-process harness, a subprocess node.
+
+Everything runs over real rclpy on loopback (conftest sets ROS_DOMAIN_ID and
+local-only discovery).  Each harness uses its own namespace so tests in one
+process do not hear each other.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ROOT / "config" / "tiny.yaml"
+DEFAULT = ROOT / "config" / "default.yaml"
+
+_counter = itertools.count()
+
+#: output topics (relative) -> message type name, subscribed by the harness
+OUTPUTS = {
+    "wrench": "geometry_msgs.msg.WrenchStamped",
+    "wrench/aero": "geometry_msgs.msg.WrenchStamped",
+    "flapping": "sensor_msgs.msg.JointState",
+    "flapping/tip_path_plane": "geometry_msgs.msg.Vector3Stamped",
+    "induced_velocity": "sensor_msgs.msg.Image",
+}
+
+
+def _type(dotted):
+    import importlib
+
+    mod, name = dotted.rsplit(".", 1)
+    return getattr(importlib.import_module(mod), name)
+
+
+def preset_params(path=TINY) -> dict:
+    data = yaml.safe_load(Path(path).read_text())
+    for key, value in data.items():     # "rotor_node", "/**/rotor_node", "/**"
+        if isinstance(value, dict) and "ros__parameters" in value:
+            return dict(value["ros__parameters"])
+    raise ValueError(f"{path}: no ros__parameters")
+
+
+def tiny_config(**changes):
+    """The RotorConfig the node builds from config/tiny.yaml plus parameter changes."""
+    from lmt_ros.params import config_from_parameters
+
+    values = preset_params()
+    values.update(changes)
+    return config_from_parameters(values)
+
+
+def stamp_ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+@pytest.fixture(scope="module")
+def ros():
+    """rclpy initialised for one test module."""
+    import rclpy
+
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+class Harness:
+    """A RotorNode and a probe node on one executor, spun from the test thread."""
+
+    def __init__(self, preset=TINY, **params):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.parameter import Parameter
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        from lmt_ros.rotor_node import RotorNode
+
+        self.ns = f"/lmt_test_{os.getpid()}_{next(_counter)}"
+        values = preset_params(preset)
+        values.update(params)
+        overrides = [Parameter(k, value=v) for k, v in values.items()]
+        self.node = RotorNode(namespace=self.ns, parameter_overrides=overrides)
+        self.probe = rclpy.create_node(f"probe_{next(_counter)}", namespace=self.ns)
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe)
+        self.msgs = defaultdict(list)        # topic -> [msg]
+        self.recv = defaultdict(list)        # topic -> [monotonic receipt time]
+        deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        self._subs = []
+        for topic, tname in OUTPUTS.items():
+            self._subs.append(self.probe.create_subscription(
+                _type(tname), topic, self._collector(topic), deep))
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        self._subs.append(self.probe.create_subscription(
+            DiagnosticArray, "/diagnostics", self._diag_collector, deep))
+        from sensor_msgs.msg import JointState
+        from geometry_msgs.msg import TwistStamped
+
+        self.pitch_pub = self.probe.create_publisher(JointState, "pitch_cmd", deep)
+        self.hub_pub = self.probe.create_publisher(TwistStamped, "hub_rates", deep)
+
+    def _collector(self, topic):
+        def cb(msg):
+            self.msgs[topic].append(msg)
+            self.recv[topic].append(time.monotonic())
+        return cb
+
+    def _diag_collector(self, msg):
+        for st in msg.status:
+            if st.name.startswith(self.node.get_fully_qualified_name() + ":"):
+                self.msgs["diagnostics"].append({kv.key: kv.value for kv in st.values}
+                                                | {"_level": st.level, "_message": st.message})
+
+    def subscribe(self, msg_type, topic, qos=None):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        qos = qos or QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        self._subs.append(self.probe.create_subscription(msg_type, topic,
+                                                         self._collector(topic), qos))
+
+    # -- spinning ---------------------------------------------------------------
+    def spin_until(self, predicate, timeout=5.0) -> bool:
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.002)
+        return predicate()
+
+    def spin_for(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.002)
+
+    def wait_connected(self, timeout=10.0):
+        """Until every output has our subscriber and our input publishers reach the node."""
+        n = self.node
+        pubs = [n._pub_wrench, n._pub_aero, n._pub_flap, n._pub_tpp, n._pub_image]
+        ok = self.spin_until(lambda: all(p.get_subscription_count() >= 1 for p in pubs)
+                             and self.pitch_pub.get_subscription_count() >= 1
+                             and self.hub_pub.get_subscription_count() >= 1, timeout)
+        assert ok, "discovery did not complete"
+
+    # -- inputs -----------------------------------------------------------------
+    def pitch(self, **kw):
+        from sensor_msgs.msg import JointState
+
+        m = JointState()
+        m.name = list(kw)
+        m.position = [float(v) for v in kw.values()]
+        self.pitch_pub.publish(m)
+
+    def hub(self, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)):
+        from geometry_msgs.msg import TwistStamped
+
+        m = TwistStamped()
+        m.twist.linear.x, m.twist.linear.y, m.twist.linear.z = map(float, linear)
+        m.twist.angular.x, m.twist.angular.y, m.twist.angular.z = map(float, angular)
+        self.hub_pub.publish(m)
+
+    def count(self, topic="wrench"):
+        return len(self.msgs[topic])
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy_node()
+        self.node.destroy_node()
+
+
+@pytest.fixture
+def harness_factory(ros):
+    made = []
+
+    def make(**params):
+        h = Harness(**params)
+        made.append(h)
+        return h
+
+    yield make
+    for h in made:
+        h.close()
+
+
+# -- a node in its own process ------------------------------------------------------
+def node_env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in [env.get("PYTHONPATH")] if p])
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
+def start_node(*ros_args, preset=TINY, stdout=subprocess.PIPE, stderr=subprocess.STDOUT):
+    """rotor_node in a subprocess (same entry point as the console script)."""
+    cmd = [sys.executable, "-m", "lmt_ros.rotor_node", "--ros-args", "--params-file", str(preset),
+           *ros_args]
+    return subprocess.Popen(cmd, env=node_env(), stdout=stdout, stderr=stderr, text=True,
+                            cwd=str(ROOT))
+
+
+def stop_node(proc, sig=signal.SIGINT, timeout=15.0):
+    """Send ``sig`` and return the exit code (kill it on timeout, then fail)."""
+    if proc.poll() is None:
+        proc.send_signal(sig)
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        raise AssertionError(f"node did not exit within {timeout} s on {sig!r}:\n{out}")
+    return proc.returncode, out
+
+
+def approx_rel(a, b, rel):
+    return abs(a - b) <= rel * abs(b)
+
+
+def isclose(a, b):
+    return math.isclose(a, b, rel_tol=0.0, abs_tol=0.0) or a == b

@@ -1,0 +1,179 @@
+"""Lockstep mode: one pitch_cmd -> lockstep_steps increments -> one of each output.
+
+The node's outputs are compared with a second Rotor run in the test with the
+same config and the same command sequence: the node must add no physics.
+"""
+import math
+
+import numpy as np
+import pytest
+from rosgraph_msgs.msg import Clock
+
+from node_helpers import harness_factory, ros, stamp_ns, tiny_config  # noqa: F401
+
+DEG = math.pi / 180.0
+STEPS = 2
+#: (collective, cyclic_cos, cyclic_sin) in degrees; None = name absent (keeps last value)
+SEQUENCE = [(8, 0, 0), (8, None, None), (10, 1, None), (None, None, -2), (6, 0, 0),
+            (9, 2, 2), (None, 0, None), (7, None, 0), (8, -1, 1), (8, 0, 0),
+            (12, None, None), (5, 3, -3)]
+OUTPUT_TOPICS = ("wrench", "wrench/aero", "flapping", "flapping/tip_path_plane",
+                 "induced_velocity")
+
+
+def _drive(h, sequence=SEQUENCE, hub=None):
+    h.wait_connected()
+    if hub is not None:
+        h.hub(*hub)
+        assert h.spin_until(lambda: h.node._hub_velocity == tuple(map(float, hub[0])), 5.0)
+    for cmd in sequence:
+        kw = {n: v * DEG for n, v in zip(("collective", "cyclic_cos", "cyclic_sin"), cmd)
+              if v is not None}
+        h.pitch(**kw)
+    n = len(sequence)
+    ok = h.spin_until(lambda: all(h.count(t) >= n for t in OUTPUT_TOPICS), 20.0)
+    h.spin_for(0.2)  # nothing more may come
+    return ok
+
+
+def _engine_reference(sequence, steps, hub=((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), initial=8.0):
+    from lmt_core import Rotor
+
+    rotor = Rotor(tiny_config())
+    pitch = [initial * DEG, 0.0, 0.0]
+    outs = []
+    for cmd in sequence:
+        for i, v in enumerate(cmd):
+            if v is not None:
+                pitch[i] = v * DEG
+        outs.append(rotor.run(steps, *pitch, hub_velocity=tuple(map(float, hub[0])),
+                              hub_rates=tuple(map(float, hub[1]))))
+    return rotor, outs
+
+
+def test_lockstep_counts_stamps_and_engine_equality(harness_factory):
+    hub = ((5.0, -1.0, 0.5), (0.05, -0.02, 0.0))
+    h = harness_factory(clock_mode="lockstep", lockstep_steps=STEPS, publish_clock=True)
+    h.subscribe(Clock, "/clock")
+    assert _drive(h, hub=hub)
+    n = len(SEQUENCE)
+    for topic in OUTPUT_TOPICS:
+        assert h.count(topic) == n, topic
+    clocks = [m for m in h.msgs["/clock"]]
+    assert len(clocks) == n
+
+    cfg = tiny_config()
+    dt_ns = STEPS * cfg.time_step * 1e9
+    stamps = [stamp_ns(m.header.stamp) for m in h.msgs["wrench"]]
+    assert abs(stamps[0] - dt_ns) <= 2
+    assert all(abs((b - a) - dt_ns) <= 2 for a, b in zip(stamps, stamps[1:]))
+    for topic in OUTPUT_TOPICS:
+        assert [stamp_ns(m.header.stamp) for m in h.msgs[topic]] == stamps, topic
+        assert all(m.header.frame_id == "rotor_hub" for m in h.msgs[topic])
+    assert [stamp_ns(m.clock) for m in clocks] == stamps
+
+    rotor, ref = _engine_reference(SEQUENCE, STEPS, hub=hub)
+    for k, out in enumerate(ref):
+        w = h.msgs["wrench"][k].wrench
+        a = h.msgs["wrench/aero"][k].wrench
+        assert w.force.z == float(out.thrust[-1])          # exactly the engine's thrust
+        assert a.force.z == float(out.thrust_aero[-1])
+        assert [w.force.x, w.force.y, w.force.z] == out.hub_force[-1].tolist()
+        assert [w.torque.x, w.torque.y, w.torque.z] == out.hub_moment[-1].tolist()
+        assert [a.force.x, a.force.y, a.force.z] == out.hub_force_aero[-1].tolist()
+        assert [a.torque.x, a.torque.y, a.torque.z] == out.hub_moment_aero[-1].tolist()
+        f = h.msgs["flapping"][k]
+        assert list(f.name) == ["blade_0_flap", "blade_1_flap", "blade_2_flap"]
+        assert list(f.position) == out.beta[-1].tolist()
+        assert list(f.velocity) == out.beta_dot[-1].tolist()
+        v = h.msgs["flapping/tip_path_plane"][k].vector
+        assert [v.x, v.y, v.z] == out.tip_path_plane[-1].tolist()
+        assert abs(stamp_ns(h.msgs["wrench"][k].header.stamp) - float(out.time[-1]) * 1e9) <= 2
+    # flapping follows the commands: the tip-path plane moves when cyclic changes
+    tpps = np.array([[m.vector.x, m.vector.y, m.vector.z]
+                     for m in h.msgs["flapping/tip_path_plane"]])
+    assert np.ptp(tpps[:, 1:], axis=0).max() > 0.0
+    # and the last image is the engine's field after the same sequence
+    img = h.msgs["induced_velocity"][-1]
+    field = np.frombuffer(bytes(img.data), dtype=np.float32).reshape(img.height, img.width)
+    assert np.array_equal(field, rotor.field_image())
+
+
+def test_image_geometry_and_hover_field(harness_factory):
+    h = harness_factory(clock_mode="lockstep", lockstep_steps=24)   # two revolutions per cmd
+    assert _drive(h, [(8, 0, 0)] * 3)
+    img = h.msgs["induced_velocity"][-1]
+    g = h.node.rotor.field_geometry()
+    assert (img.height, img.width) == (g["rows"], g["cols"])
+    assert img.encoding == "32FC1"
+    assert img.step == 4 * img.width and len(img.data) == img.step * img.height
+    assert img.is_bigendian == 0 or img.is_bigendian == 1
+    field = np.frombuffer(bytes(img.data), dtype=np.float32).reshape(img.height, img.width)
+    assert np.isfinite(field).all()
+    r = np.hypot(np.arange(g["rows"])[:, None] - g["hub_row"],
+                 np.arange(g["cols"])[None, :] - g["hub_col"]) * g["cell_size"]
+    R = h.node.config.radius
+    disk = (r > 0.4 * R) & (r < 0.9 * R)
+    assert field[disk].mean() > 0.0          # hover: induced velocity down over the disk
+    assert g["row_axis"] == "-x" and g["col_axis"] == "-y"
+
+
+def test_two_identical_runs_are_bit_identical(harness_factory):
+    runs = []
+    for _ in range(2):
+        h = harness_factory(clock_mode="lockstep", lockstep_steps=STEPS)
+        assert _drive(h, SEQUENCE[:6])
+        runs.append({t: list(h.msgs[t]) for t in OUTPUT_TOPICS})
+        h.close()
+    for t in OUTPUT_TOPICS:
+        assert len(runs[0][t]) == 6
+        # field by field (generated __eq__; floats compared exactly).  Serialized bytes are
+        # not compared: CDR alignment padding is uninitialised memory.
+        assert runs[0][t] == runs[1][t], t
+
+
+def test_reset_and_pause(harness_factory):
+    from std_srvs.srv import SetBool, Trigger
+
+    h = harness_factory(clock_mode="lockstep", lockstep_steps=STEPS)
+    assert _drive(h, SEQUENCE[:3])
+    first = h.msgs["wrench"][0]
+    reset = h.probe.create_client(Trigger, h.ns + "/rotor_node/reset")
+    pause = h.probe.create_client(SetBool, h.ns + "/rotor_node/pause")
+    assert h.spin_until(lambda: reset.service_is_ready() and pause.service_is_ready(), 10.0)
+
+    def call(client, req):
+        fut = client.call_async(req)
+        assert h.spin_until(fut.done, 5.0)
+        return fut.result()
+
+    # pause: commands are taken as inputs but the model does not advance
+    res = call(pause, SetBool.Request(data=True))
+    assert res.success and "paused" in res.message
+    h.pitch(collective=8 * DEG)
+    h.spin_for(0.3)
+    assert h.count() == 3
+    res = call(pause, SetBool.Request(data=False))
+    assert res.success
+    # reset: back to the initial state at model time 0 -> the first reply repeats
+    res = call(reset, Trigger.Request())
+    assert res.success
+    assert h.node.model_time == 0.0
+    h.pitch(collective=8 * DEG, cyclic_cos=0.0, cyclic_sin=0.0)
+    assert h.spin_until(lambda: h.count() == 4, 5.0)
+    assert h.msgs["wrench"][3] == first
+
+
+def test_parameter_update_takes_effect_at_next_step(harness_factory):
+    from rclpy.parameter import Parameter
+
+    h = harness_factory(clock_mode="lockstep", lockstep_steps=1)
+    assert _drive(h, SEQUENCE[:2])
+    res = h.node.set_parameters([Parameter("omega", value=60.0)])[0]
+    assert res.successful, res.reason
+    assert h.node.config.omega == 60.0
+    h.pitch(collective=8 * DEG)
+    assert h.spin_until(lambda: h.count() == 3, 5.0)
+    st = [stamp_ns(m.header.stamp) for m in h.msgs["wrench"]]
+    new_dt = tiny_config(omega=60.0).time_step * 1e9
+    assert abs((st[2] - st[1]) - new_dt) <= 2

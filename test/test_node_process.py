@@ -1,0 +1,163 @@
+"""The node as users start it: its own process, namespaces, signals, a flood of bad input."""
+import ast
+import math
+import os
+import signal
+import time
+
+import pytest
+
+from node_helpers import ROOT, TINY, ros, start_node, stamp_ns, stop_node, tiny_config  # noqa: F401
+
+
+class Probe:
+    """A test-side node listening to a node in another process."""
+
+    def __init__(self, ns):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import WrenchStamped
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        self.ns = ns
+        self.node = rclpy.create_node(f"probe_{os.getpid()}", namespace=ns)
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self.wrench = []        # (monotonic receipt, stamp ns)
+        self.diags = []
+        deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(WrenchStamped, "wrench", self._on_wrench, deep)
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, deep)
+
+    def _on_wrench(self, msg):
+        self.wrench.append((time.monotonic(), stamp_ns(msg.header.stamp)))
+
+    def _on_diag(self, msg):
+        for st in msg.status:
+            if st.name.startswith(self.ns + "/rotor_node:"):
+                self.diags.append({kv.key: kv.value for kv in st.values})
+
+    def spin_until(self, predicate, timeout):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not predicate():
+            self.executor.spin_once(timeout_sec=0.01)
+        return predicate()
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+
+
+@pytest.fixture
+def probe(ros):
+    made = []
+
+    def make(ns):
+        p = Probe(ns)
+        made.append(p)
+        return p
+
+    yield make
+    for p in made:
+        p.close()
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_node_runs_in_a_namespace_and_exits_0_on_signal(probe, sig):
+    ns = f"/main_rotor_{os.getpid()}_{int(sig)}"
+    proc = start_node("-r", f"__ns:={ns}", "-p", "status_log:=false")
+    p = None
+    try:
+        p = probe(ns)
+        assert p.spin_until(lambda: len(p.wrench) >= 5 or proc.poll() is not None, 60.0), \
+            "no wrench from the node"
+        assert proc.poll() is None
+    finally:
+        rc, out = stop_node(proc, sig)
+    assert rc == 0, out
+    assert "Traceback" not in out, out
+
+
+def test_bad_preset_exits_1_with_the_reason():
+    import subprocess
+
+    proc = start_node("-p", "root_cutout:=0.6")
+    try:
+        out, _ = proc.communicate(timeout=60.0)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        raise
+    assert proc.returncode == 1, out
+    assert "root_cutout: 0.6 is out of range" in out
+    assert "Traceback" not in out
+
+
+def test_flood_of_bad_commands_is_survived_in_real_time(probe):
+    """Bad pitch_cmd at up to 10,000 msg/s for 3 s: counted, and the model keeps real time."""
+    from rclpy.qos import qos_profile_sensor_data
+    from sensor_msgs.msg import JointState
+
+    ns = f"/flood_{os.getpid()}"
+    proc = start_node("-r", f"__ns:={ns}", "-p", "status_log:=false",
+                      "-p", "diagnostics_period:=0.5")
+    try:
+        p = probe(ns)
+        pub = p.node.create_publisher(JointState, "pitch_cmd", qos_profile_sensor_data)
+        assert p.spin_until(lambda: len(p.wrench) >= 5 and pub.get_subscription_count() >= 1
+                            or proc.poll() is not None, 60.0)
+        assert proc.poll() is None
+        bad = JointState()
+        bad.name = ["collective"]
+        bad.position = [float("nan")]
+        dt = tiny_config().time_step
+        n_before = len(p.wrench)
+        sent = 0
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 3.0:
+            target = int((time.monotonic() - t0) * 10000)
+            while sent < target:
+                pub.publish(bad)
+                sent += 1
+            p.executor.spin_once(timeout_sec=0)
+        flood = p.wrench[n_before:]
+        p.spin_until(lambda: len(p.diags) >= 2 and int(p.diags[-1]["rejected_total"]) > 0, 5.0)
+        assert proc.poll() is None, "node died in the flood"
+        stamps = [s for _, s in flood]
+        span = (stamps[-1] - stamps[0]) * 1e-9
+        model = (len(stamps) - 1) * dt
+        # no step lost to a resynchronisation, and the stamps kept pace with the wall clock
+        assert abs(model - span) <= 2 * dt, (model, span)
+        assert span > 0.9 * 3.0 - 0.2
+        d = p.diags[-1]
+        assert int(d["rejected.pitch_cmd.non_finite"]) > 1000, d
+        assert int(d["overruns"]) == 0, d
+        rate = sent / 3.0
+        print(f"FLOOD sent {rate:.0f}/s, node rejected {d['rejected_total']}, model {model:.3f} s over {span:.3f} s, rtf {d['real_time_factor']}")
+        # the publisher itself must have reached a real flood for this test to mean something
+        assert rate > 3000, f"test publisher reached only {rate:.0f} msg/s"
+        # still alive and publishing after the flood
+        n = len(p.wrench)
+        assert p.spin_until(lambda: len(p.wrench) > n + 5, 5.0)
+    finally:
+        rc, out = stop_node(proc, signal.SIGTERM)
+    assert rc == 0, out
+
+
+def test_launch_file_parses_and_starts_rotor_node_with_a_preset():
+    """launch/launch_ros are not installed here: check the file by parsing, not importing."""
+    src = (ROOT / "launch" / "rotor.launch.py").read_text()
+    tree = ast.parse(src)
+    names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+    attrs = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+    funcs = {n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)}
+    strings = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
+               and isinstance(n.value, str)}
+    assert "generate_launch_description" in funcs
+    assert {"DeclareLaunchArgument", "Node", "LaunchConfiguration"} <= names | attrs
+    assert {"lmt_ros", "rotor_node", "preset", "default"} <= strings
+    imports = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+               for a in n.names} | {n.module for n in ast.walk(tree)
+                                    if isinstance(n, ast.ImportFrom)}
+    assert "launch_ros.actions" in imports

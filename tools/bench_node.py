@@ -1,0 +1,283 @@
+#!/usr/bin/env python3
+"""Benchmark rotor_node end to end, each figure from a node in its own process.
+
+    python tools/bench_node.py                    # default preset (the paper's resolution)
+    python tools/bench_node.py --preset config/tiny.yaml --quick
+
+Measures
+1. lockstep latency: pitch_cmd publish -> wrench receipt, one command in flight
+   (ping-pong), median / p99 / max, lockstep_steps = 1;
+2. the highest lockstep real-time factor: ping-pong with lockstep_steps = one
+   revolution (engine-bound) and = 1 (message-bound);
+3. CPU use of the node in real time (utime + stime of the node process from
+   /proc/<pid>/stat over --cpu-seconds), with a wrench subscriber, and again with
+   an induced_velocity subscriber as well (10 Hz images);
+4. the engine alone (Rotor.run in this process) for comparison.
+
+Prints a Markdown table (copy it into docs/node.md) and, with --json, the raw numbers.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import random
+import signal
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(101, 200)))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+def start_node(preset, *params, ns):
+    cmd = [sys.executable, "-m", "lmt_ros.rotor_node", "--ros-args", "--params-file", str(preset),
+           "-r", f"__ns:={ns}", "-p", "status_log:=false"]
+    for p in params:
+        cmd += ["-p", p]
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+    return subprocess.Popen(cmd, env=env, cwd=str(ROOT), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+def stop_node(proc):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        out, _ = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+    return proc.returncode, out
+
+
+def cpu_seconds(pid) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    tick = os.sysconf("SC_CLK_TCK")
+    return (int(fields[11]) + int(fields[12])) / tick   # utime + stime
+
+
+class Client:
+    def __init__(self, ns):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import WrenchStamped
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+
+        self.ns = ns
+        self.node = rclpy.create_node(f"bench_{os.getpid()}_{ns.strip('/')}", namespace=ns)
+        self.ex = SingleThreadedExecutor()
+        self.ex.add_node(self.node)
+        rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        self.got = 0
+        self.t_recv = 0
+        self.stamps = []
+        self.diag = {}
+        self.node.create_subscription(WrenchStamped, "wrench", self._on_wrench, rel)
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, rel)
+        self.pub = self.node.create_publisher(JointState, "pitch_cmd", rel)
+        self.cmd = JointState()
+        self.cmd.name = ["collective"]
+        self.cmd.position = [math.radians(8.0)]
+
+    def _on_wrench(self, msg):
+        self.t_recv = time.perf_counter_ns()
+        self.got += 1
+        self.stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+
+    def _on_diag(self, msg):
+        for st in msg.status:
+            if st.name.startswith(self.ns + "/rotor_node:"):
+                self.diag = {kv.key: kv.value for kv in st.values}
+
+    def spin_until(self, pred, timeout):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not pred():
+            self.ex.spin_once(timeout_sec=0.001)
+        return pred()
+
+    def wait_up(self, proc, timeout=120.0):
+        ok = self.spin_until(lambda: self.pub.get_subscription_count() >= 1
+                             and self.node.count_publishers(self.ns + "/wrench") >= 1
+                             or proc.poll() is not None, timeout)
+        if not ok or proc.poll() is not None:
+            raise RuntimeError("node did not come up:\n" + stop_node(proc)[1])
+        self.spin_until(lambda: False, 0.5)   # let the matching settle
+
+    def ping(self, timeout=2.0):
+        """Publish one command, wait for its wrench; latency in ns."""
+        n = self.got
+        t0 = time.perf_counter_ns()
+        self.pub.publish(self.cmd)
+        if not self.spin_until(lambda: self.got > n, timeout):
+            raise RuntimeError("no wrench for a pitch_cmd")
+        return self.t_recv - t0
+
+    def close(self):
+        self.ex.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+
+
+def bench_latency(preset, n):
+    ns = f"/bench_lat_{os.getpid()}"
+    proc = start_node(preset, "clock_mode:=lockstep", "lockstep_steps:=1", ns=ns)
+    c = Client(ns)
+    try:
+        c.wait_up(proc)
+        for _ in range(min(200, n)):
+            c.ping()
+        lat = sorted(c.ping() for _ in range(n))
+    finally:
+        c.close()
+        stop_node(proc)
+    p = lambda q: lat[min(len(lat) - 1, int(q * len(lat)))] * 1e-6  # noqa: E731
+    return {"n": n, "median_ms": statistics.median(lat) * 1e-6, "p99_ms": p(0.99),
+            "max_ms": lat[-1] * 1e-6}
+
+
+def bench_lockstep_rtf(preset, steps, seconds):
+    from lmt_core.config import RotorConfig
+
+    cfg = RotorConfig.from_yaml(preset)
+    ns = f"/bench_rtf_{os.getpid()}_{steps}"
+    proc = start_node(preset, "clock_mode:=lockstep", f"lockstep_steps:={steps}", ns=ns)
+    c = Client(ns)
+    try:
+        c.wait_up(proc)
+        for _ in range(5):
+            c.ping(timeout=30.0)
+        n = 0
+        t0 = time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            c.ping(timeout=30.0)
+            n += 1
+        wall = time.perf_counter() - t0
+    finally:
+        c.close()
+        stop_node(proc)
+    model = n * steps * cfg.time_step
+    return {"lockstep_steps": steps, "commands": n, "model_s": model, "wall_s": wall,
+            "rtf": model / wall, "commands_per_s": n / wall}
+
+
+def bench_cpu(preset, seconds, image):
+    ns = f"/bench_cpu_{os.getpid()}_{int(image)}"
+    proc = start_node(preset, "diagnostics_period:=1.0", ns=ns)
+    c = Client(ns)
+    if image:
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import Image
+
+        c.images = 0
+
+        def on_image(msg):
+            c.images += 1
+        c.node.create_subscription(Image, "induced_velocity", on_image,
+                                   QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    try:
+        c.wait_up(proc)
+        c.spin_until(lambda: False, 3.0)             # warm up, let discovery settle
+        got0, cpu0, t0 = c.got, cpu_seconds(proc.pid), time.monotonic()
+        img0 = getattr(c, "images", 0)
+        c.spin_until(lambda: False, seconds)
+        got1, cpu1, t1 = c.got, cpu_seconds(proc.pid), time.monotonic()
+        c.spin_until(lambda: bool(c.diag), 3.0)
+        diag = dict(c.diag)
+    finally:
+        c.close()
+        stop_node(proc)
+    wall = t1 - t0
+    return {"image_subscriber": image, "cpu_percent_of_one_core": 100.0 * (cpu1 - cpu0) / wall,
+            "wrench_per_s": (got1 - got0) / wall,
+            "images_per_s": (getattr(c, "images", 0) - img0) / wall if image else 0.0,
+            "overruns": int(diag.get("overruns", -1)),
+            "real_time_factor": float(diag.get("real_time_factor", "nan")),
+            "step_cost_us": float(diag.get("step_cost_us", "nan"))}
+
+
+def bench_engine(preset, seconds=3.0):
+    from lmt_core import Rotor
+    from lmt_core.config import RotorConfig
+
+    cfg = RotorConfig.from_yaml(preset)
+    rotor = Rotor(cfg)
+    rotor.run(10, math.radians(8.0), 0.0, 0.0)
+    n = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        rotor.run(100, math.radians(8.0), 0.0, 0.0)
+        n += 100
+    wall = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    for _ in range(20):
+        rotor.field_image()
+    img = (time.perf_counter() - t1) / 20
+    return {"steps_per_s": n / wall, "step_us": 1e6 * wall / n, "rtf": n * cfg.time_step / wall,
+            "field_image_ms": img * 1e3, "time_step_ms": cfg.time_step * 1e3}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--preset", default=str(ROOT / "config" / "default.yaml"))
+    ap.add_argument("--latency-n", type=int, default=2000)
+    ap.add_argument("--rtf-seconds", type=float, default=5.0)
+    ap.add_argument("--cpu-seconds", type=float, default=10.0)
+    ap.add_argument("--quick", action="store_true", help="short runs (smoke test)")
+    ap.add_argument("--json", help="write the raw numbers here")
+    a = ap.parse_args(argv)
+    if a.quick:
+        a.latency_n, a.rtf_seconds, a.cpu_seconds = 200, 1.0, 2.0
+
+    import rclpy
+    from lmt_core.config import RotorConfig
+
+    cfg = RotorConfig.from_yaml(a.preset)
+    rev = int(round(cfg.steps_per_revolution))
+    rclpy.init()
+    try:
+        res = {"preset": str(a.preset), "cpus": os.cpu_count()}
+        res["engine"] = bench_engine(a.preset, 1.0 if a.quick else 3.0)
+        res["latency"] = bench_latency(a.preset, a.latency_n)
+        res["lockstep_rev"] = bench_lockstep_rtf(a.preset, rev, a.rtf_seconds)
+        res["lockstep_1"] = bench_lockstep_rtf(a.preset, 1, a.rtf_seconds)
+        res["cpu"] = bench_cpu(a.preset, a.cpu_seconds, image=False)
+        res["cpu_image"] = bench_cpu(a.preset, a.cpu_seconds, image=True)
+    finally:
+        rclpy.try_shutdown()
+
+    e, L, r1, rr = res["engine"], res["latency"], res["lockstep_1"], res["lockstep_rev"]
+    c0, c1 = res["cpu"], res["cpu_image"]
+    print(f"preset {a.preset}: dt = {e['time_step_ms']:.3f} ms, {os.cpu_count()} CPUs\n")
+    print("| figure | value |")
+    print("|---|---|")
+    print(f"| engine alone: step cost / real-time factor | {e['step_us']:.0f} us / "
+          f"{e['rtf']:.1f} x |")
+    print(f"| engine alone: field_image() | {e['field_image_ms']:.2f} ms |")
+    print(f"| lockstep latency pitch_cmd -> wrench (steps 1, n = {L['n']}): median / p99 / max "
+          f"| {L['median_ms']:.2f} / {L['p99_ms']:.2f} / {L['max_ms']:.2f} ms |")
+    print(f"| lockstep real-time factor, {rev} steps (1 rev) per command | {rr['rtf']:.2f} x "
+          f"({rr['commands_per_s']:.0f} cmd/s) |")
+    print(f"| lockstep real-time factor, 1 step per command | {r1['rtf']:.2f} x "
+          f"({r1['commands_per_s']:.0f} cmd/s) |")
+    print(f"| realtime CPU, wrench subscriber | {c0['cpu_percent_of_one_core']:.1f} % of one "
+          f"core (rtf {c0['real_time_factor']:.3f}, {c0['wrench_per_s']:.0f} wrench/s, "
+          f"overruns {c0['overruns']}) |")
+    print(f"| realtime CPU, + induced_velocity subscriber | {c1['cpu_percent_of_one_core']:.1f} % "
+          f"of one core ({c1['images_per_s']:.1f} images/s, overruns {c1['overruns']}) |")
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
