@@ -68,12 +68,12 @@ NODE_SETTINGS: dict[str, NodeSetting] = {
     "diagnostics_period": NodeSetting(1.0, "period of /diagnostics (steady clock)", "s",
                                       0.1, 60.0, read_only=True),
     "status_log": NodeSetting(True, "log a one-line status with every diagnostics message"),
-    "pitch_limit_deg": NodeSetting(30.0, "pitch_cmd positions with |value| above this are "
-                                   "rejected", "deg", 0.0, 90.0),
-    "rate_limit": NodeSetting(10.0, "hub_rates with |angular| (p, q, r) above this are rejected",
+    "pitch_limit_deg": NodeSetting(30.0, "pitch_cmd positions beyond +/- this are rejected", "deg", 0.0, 90.0),
+    "rate_limit": NodeSetting(10.0, "hub_rates whose angular rate magnitude (p, q, r) exceeds this are "
+                              "rejected",
                               "rad/s", 0.0, 1000.0),
-    "speed_limit": NodeSetting(150.0, "hub_rates with |linear| (hub velocity through the air) "
-                               "above this are rejected", "m/s", 0.0, 1000.0),
+    "speed_limit": NodeSetting(150.0, "hub_rates whose linear speed (hub velocity through the air) "
+                               "exceeds this are rejected", "m/s", 0.0, 1000.0),
     "initial_collective_deg": NodeSetting(0.0, "collective pitch theta0 (at 0.75 R) until the "
                                           "first pitch_cmd", "deg", -90.0, 90.0, read_only=True),
     "initial_cyclic_cos_deg": NodeSetting(0.0, "cyclic theta1c until the first pitch_cmd",

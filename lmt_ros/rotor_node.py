@@ -123,6 +123,7 @@ class RotorNode(Node):
         self._rejected = {(t, k): 0 for t, kinds in REJECT_KINDS.items() for k in kinds}
         self._warned = {}                      # key -> (last warn monotonic, count since)
         self._diag_prev = None                 # (wall, ros ns, model time, steps, step_wall, rej)
+        self._diag_overruns = 0
         self._blade_names = [f"blade_{k}_flap" for k in range(config.blades)]
 
         # -- publishers (reliable, system default; overridable) -----------------
@@ -418,7 +419,7 @@ class RotorNode(Node):
             message = "lockstep: waiting for pitch_cmd"
         if new_rej:
             level, message = DiagnosticStatus.WARN, f"rejected {new_rej} input messages"
-        if self._overruns and prev is not None and self._overruns > getattr(self, "_diag_overruns", 0):
+        if self._overruns > self._diag_overruns:
             level, message = DiagnosticStatus.WARN, "overrun: cannot keep up with the clock"
         self._diag_overruns = self._overruns
 
@@ -497,6 +498,11 @@ class RotorNode(Node):
                 rotor_changes[p.name] = p.value
             elif p.name in P.NODE_SETTINGS:
                 settings[p.name] = p.value
+            elif p.name == "use_sim_time":
+                # the node clock switches source: re-anchor the real-time model on it
+                self._use_sim_time = bool(p.value)
+                self._epoch_ns = None
+                self._diag_prev = None
         try:
             for name, value in settings.items():
                 P.check_setting(name, value)
