@@ -510,6 +510,10 @@ class Runner:
         self.last_wrench_wall = None
         self.sub = self.node.create_subscription(WrenchStamped, "wrench", self._on_wrench, _qos(1000))
         self.pitch_topic = self.pub_pitch.topic_name
+        base = self.node.get_namespace().rstrip("/")
+        self.output_topics = [base + "/" + t for t in ("wrench/aero", "flapping",
+                                                       "flapping/tip_path_plane",
+                                                       "induced_velocity")]
         self.wrench_topic = self.sub.topic_name
         self.sent = 0
 
@@ -539,8 +543,10 @@ class Runner:
             ok = (self.pub_pitch.get_subscription_count() >= need
                   and self.sub.get_publisher_count() >= 1)
             if ok and self.wait_recorder:
+                # the recorder: on both inputs, on wrench besides us, and on every other output
                 ok = (self.node.count_subscribers(self.wrench_topic) >= 2
-                      and self.pub_hub.get_subscription_count() >= 1)
+                      and self.pub_hub.get_subscription_count() >= 2
+                      and all(self.node.count_subscribers(t) >= 1 for t in self.output_topics))
             return ok
 
         if not self.spin_until(ready, self.timeout):
@@ -553,7 +559,7 @@ class Runner:
             raise NodeError(f"no rotor node answering after {self.timeout:g} s: {why} "
                             f"(is rotor_node running in this namespace and ROS_DOMAIN_ID?)")
         # Discovery is reported a little before every endpoint has matched.
-        self.spin_until(lambda: False, 0.3)
+        self.spin_until(lambda: False, 0.5 if self.wait_recorder else 0.3)
 
     def node_parameters(self) -> dict:
         """Parameters of the node that publishes ``wrench`` (empty if it has no service)."""
@@ -753,6 +759,9 @@ def _parser() -> argparse.ArgumentParser:
                     help="--demo: rotor preset for the node (default: config/default.yaml)")
     ap.add_argument("-p", "--param", action="append", default=[], metavar="NAME:=VALUE",
                     help="--demo: extra node parameter (repeatable)")
+    ap.add_argument("--image-rate", type=float, default=20.0, metavar="HZ",
+                    help="--demo: record induced_velocity images at this model-time rate "
+                         "(default 20; 0 = every step)")
     ap.add_argument("--quiet", action="store_true", help="no summary line")
     return ap
 
@@ -805,6 +814,38 @@ def _default_preset() -> Optional[Path]:
         return None
 
 
+def lockstep_qos_args(ns: str, depth: int = 1000) -> list[str]:
+    """``-p`` arguments that deepen the node's output queues for recording in lockstep.
+
+    The node's publishers are reliable KEEP_LAST 10 (system default).  In lockstep the
+    node publishes as fast as the runner answers, and when big images fill the transport a
+    sample the recorder missed must be re-sent from that history; ten samples are gone in
+    well under the DDS heartbeat period, so the sample would be lost for good.
+    """
+    base = "/" + ns.strip("/") if ns.strip("/") else ""
+    args = []
+    for topic in ("wrench", "wrench/aero", "flapping", "flapping/tip_path_plane",
+                  "induced_velocity"):
+        args += ["-p", f"qos_overrides.{base}/{topic}.publisher.depth:={depth}"]
+    return args
+
+
+def node_params_file(preset: Path, node_fqn: str, dest: Path) -> Path:
+    """Copy of the ``ros__parameters`` of ``preset`` keyed by the node's full name.
+
+    A preset keyed ``rotor_node:`` applies only to ``/rotor_node``; a node started with
+    ``-r __ns:=/x`` is ``/x/rotor_node`` and would silently get the defaults.
+    """
+    doc = yaml.safe_load(Path(preset).read_text(encoding="utf-8")) or {}
+    params = next((v["ros__parameters"] for v in doc.values()
+                   if isinstance(v, dict) and isinstance(v.get("ros__parameters"), dict)), None)
+    if params is None:
+        raise ScenarioError(f"{preset}: no ros__parameters block")
+    dest.write_text(yaml.safe_dump({node_fqn: {"ros__parameters": params}}, sort_keys=False),
+                    encoding="utf-8")
+    return dest
+
+
 def _stop(proc: subprocess.Popen, name: str, grace: float = 10.0) -> int:
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
@@ -841,15 +882,21 @@ def demo(args) -> int:
     env.setdefault("PYTHONUNBUFFERED", "1")
     src_root = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = src_root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    node_cmd = [sys.executable, "-c", "import sys; from lmt_ros.rotor_node import main; "
-                "sys.exit(main())", "--ros-args", "-r", f"__ns:={ns}"]
+    node_cmd = [sys.executable, "-m", "lmt_ros.rotor_node", "--ros-args", "-r", f"__ns:={ns}"]
     preset = Path(args.params_file) if args.params_file else _default_preset()
     if preset is not None:
-        node_cmd += ["--params-file", str(preset)]
-    node_cmd += ["-p", "clock_mode:=lockstep"]
+        try:
+            params = node_params_file(preset, f"{ns}/rotor_node", out / ".demo_params.yaml")
+        except (OSError, yaml.YAMLError, ScenarioError) as exc:
+            print(f"lmt-demo: error: cannot read preset {preset}: {exc}", file=sys.stderr)
+            return 2
+        node_cmd += ["--params-file", str(params)]
+    node_cmd += ["-p", "clock_mode:=lockstep", "-p", "status_log:=false"]
+    node_cmd += lockstep_qos_args(ns)
     for p in args.param:
         node_cmd += ["-p", p]
-    rec_cmd = [sys.executable, "-m", "lmt_ros.record", "-o", str(bag), "--ns", ns, "--quiet"]
+    rec_cmd = [sys.executable, "-m", "lmt_ros.record", "-o", str(bag), "--ns", ns, "--quiet",
+               "--image-rate", str(args.image_rate)]
     procs: list[tuple[str, subprocess.Popen]] = []
     import rclpy
     from rclpy.signals import SignalHandlerOptions

@@ -1,0 +1,163 @@
+"""lmt-plot on a bag this test writes (no ROS graph): every PNG and CSV, values and time axis;
+and one-line errors, exit 1 and nothing partial for missing, empty, foreign or damaged bags."""
+import csv
+import math
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from test_bags_common import FAKE_BLADES, FAKE_DT, ROOT, env, write_fake_bag
+
+pytest.importorskip("rclpy")  # the test bag is serialized with rclpy
+
+from lmt_ros import plot  # noqa: E402
+
+STEPS = 30
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory):
+    return write_fake_bag(tmp_path_factory.mktemp("bags") / "run", steps=STEPS)
+
+
+def _rows(path):
+    with path.open() as f:
+        return list(csv.DictReader(f))
+
+
+def test_plot_writes_every_png_and_csv(bag, tmp_path, capsys):
+    out = tmp_path / "report"
+    assert plot.main([str(bag), "-o", str(out)]) == 0
+    for name in plot.PNGS:
+        data = (out / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+    for name in plot.CSVS:
+        assert (out / name).is_file(), name
+    assert sorted(p.name for p in out.iterdir()) == sorted(plot.PNGS + plot.CSVS)
+    assert not list(tmp_path.glob(".report*"))          # no temp dir left behind
+
+    w = _rows(out / "wrench.csv")
+    assert len(w) == STEPS
+    assert [float(r["force_z"]) for r in w] == [100.0 + k for k in range(STEPS)]
+    # time axis: model time from the header stamps
+    assert float(w[0]["t_s"]) == pytest.approx(FAKE_DT)
+    assert float(w[-1]["t_s"]) == pytest.approx(STEPS * FAKE_DT)
+    # C_T from thrust and the rotor constants stored in the bag
+    ct = [float(r["c_t"]) for r in w]
+    assert ct[0] == pytest.approx(100.0 / (1.225 * math.pi * 1.0 * 40.0**2))
+    # inputs on the same axis: command k acts from the stamp of output k-1
+    p = _rows(out / "pitch_cmd.csv")
+    assert len(p) == STEPS
+    assert float(p[0]["t_s"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(p[5]["t_s"]) == pytest.approx(5 * FAKE_DT)
+    assert float(p[5]["collective"]) == pytest.approx(0.105)
+    h = _rows(out / "hub_rates.csv")
+    assert float(h[7]["t_s"]) == pytest.approx(7 * FAKE_DT) and float(h[7]["vz"]) == 3.5
+    f = _rows(out / "flapping.csv")
+    assert len(f) == STEPS and f"blade_{FAKE_BLADES - 1}_flap_position" in f[0]
+    tpp = _rows(out / "tip_path_plane.csv")
+    assert float(tpp[10]["beta1c"]) == pytest.approx(0.010)
+    d = _rows(out / "diagnostics.csv")
+    assert len(d) == 3
+    assert float(d[1]["/fake/rotor_node: rotor/c_t"]) == pytest.approx(0.0041)
+    assert "wrote 7 plots and 7 CSV files" in capsys.readouterr().err
+
+
+def test_plot_replaces_an_old_report(bag, tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "stale.txt").write_text("old")
+    assert plot.main([str(bag), "-o", str(out), "--quiet"]) == 0
+    assert not (out / "stale.txt").exists() and (out / "overview.png").is_file()
+
+
+def test_plot_without_rotor_constants_uses_flags(tmp_path):
+    bag = write_fake_bag(tmp_path / "nc", steps=5, constants=False)
+    out = tmp_path / "r"
+    assert plot.main([str(bag), "-o", str(out), "--quiet"]) == 0
+    assert "c_t" not in _rows(out / "wrench.csv")[0]          # nothing to compute C_T from
+    assert plot.main([str(bag), "-o", str(out), "--quiet", "--radius", "1", "--omega", "40",
+                      "--air-density", "1.225"]) == 0
+    assert "c_t" in _rows(out / "wrench.csv")[0]
+    assert plot.main([str(bag), "-o", str(out), "--quiet", "--params-file",
+                      str(ROOT / "config" / "tiny.yaml")]) == 0
+    assert "c_t" in _rows(out / "wrench.csv")[0]
+
+
+def test_plot_namespace_selection(tmp_path):
+    a = write_fake_bag(tmp_path / "a", steps=4, ns="/one")
+    assert plot.main([str(a), "-o", str(tmp_path / "ra"), "--ns", "/one", "--quiet"]) == 0
+    rc = plot.main([str(a), "-o", str(tmp_path / "rb"), "--ns", "/two", "--quiet"])
+    assert rc == 1 and not (tmp_path / "rb").exists()
+
+
+def _damaged(kind, bag, tmp_path):
+    """A copy of ``bag`` damaged in one way; returns its path."""
+    target = tmp_path / kind
+    if kind == "missing":
+        return target
+    if kind == "empty_dir":
+        target.mkdir()
+        return target
+    shutil.copytree(bag, target)
+    mcap = next(target.glob("*.mcap"))
+    data = mcap.read_bytes()
+    if kind == "no_metadata":
+        (target / "metadata.yaml").unlink()
+    elif kind == "truncated":
+        mcap.write_bytes(data[: len(data) // 2])
+    elif kind == "truncated_tail":
+        mcap.write_bytes(data[:-40])
+    elif kind == "zero_bytes":
+        mcap.write_bytes(b"")
+    elif kind == "garbage":
+        mcap.write_bytes(b"\x89MCAP0\r\n" + bytes(range(256)) * 40)
+    elif kind == "corrupt_chunk":
+        mid = len(data) // 3
+        mcap.write_bytes(data[:mid] + bytes(b ^ 0xFF for b in data[mid:mid + 2000]) + data[mid + 2000:])
+    elif kind == "bad_metadata":
+        (target / "metadata.yaml").write_text("rosbag2_bagfile_information: [1, 2\n")
+    elif kind == "no_node_topics":
+        pass  # replaced below
+    return target
+
+
+@pytest.mark.parametrize("kind", ["missing", "empty_dir", "no_metadata", "truncated",
+                                  "truncated_tail", "zero_bytes", "garbage", "corrupt_chunk",
+                                  "bad_metadata"])
+def test_plot_damaged_bag_one_line_error_nothing_written(kind, bag, tmp_path):
+    src = _damaged(kind, bag, tmp_path)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "lmt_ros.plot", str(src), "-o", str(out)],
+                       cwd=ROOT, env=env(), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1, (kind, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("lmt-plot: error: "), (kind, r.stderr)
+    assert "Traceback" not in r.stderr
+    assert not out.exists(), kind
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out")], kind
+
+
+def test_plot_existing_report_survives_a_failure(bag, tmp_path):
+    out = tmp_path / "report"
+    assert plot.main([str(bag), "-o", str(out), "--quiet"]) == 0
+    before = sorted(p.name for p in out.iterdir())
+    assert plot.main([str(tmp_path / "nope"), "-o", str(out)]) == 1
+    assert sorted(p.name for p in out.iterdir()) == before
+
+
+def test_plot_bag_without_node_topics(tmp_path, capsys):
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import String
+
+    from lmt_ros.bagio import BagWriter
+
+    with BagWriter(tmp_path / "other") as bw:
+        bw.add("/chatter", "std_msgs/msg/String")
+        bw.write("/chatter", 1, serialize_message(String(data="hi")))
+    assert plot.main([str(tmp_path / "other"), "-o", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "no rotor-node topics" in err and "/chatter" in err
+    assert not (tmp_path / "o").exists()
