@@ -32,38 +32,43 @@ from numba import njit
 
 from .attenuation import attenuation_lookup
 
-NEVER = -1.0e300   # t_hit of a cell no blade has passed
+NEVER = -1.0e300   # clock of a cell no blade has passed (its v_hit is 0)
 
 
 @njit(cache=True, inline="always")
-def cell_value(value_hit, time_hit, descent_hit, time_now, descent_now, variable,
-               log_c, passage_period, table, skew_index, skew_weight, x, psi_wind, radius):
-    """Value now of a cell last passed at ``time_hit`` (Eq. 11, lazily)."""
-    if time_hit == NEVER or value_hit == 0.0:
-        return 0.0
+def attenuation_factor(clock_hit, clock_now, variable, log_c, passage_period, table,
+                       skew_index, skew_weight, x, psi_wind, radius):
+    """C since a passage: C ** (dt / T_p) (constant) or C(x, psi, depth, chi) (variable)."""
     if variable:
-        depth = (descent_now - descent_hit) / radius
-        return value_hit * attenuation_lookup(table, skew_index, skew_weight, x, psi_wind, depth)
-    return value_hit * math.exp(log_c * (time_now - time_hit) / passage_period)
+        return attenuation_lookup(table, skew_index, skew_weight, x, psi_wind,
+                                  (clock_now - clock_hit) / radius)
+    return math.exp(log_c * (clock_now - clock_hit) / passage_period)
 
 
 @njit(cache=True)
-def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, radius, cell, grid, root_cutout,
-               segments, tip_bands, cells_per_radius, outer, x_seg,
-               field_v, field_t, field_d, time_now, descent_now, variable, log_c,
-               passage_period, table, skew_index, skew_weight, psi_wind,
-               scratch_index, scratch_value, scratch_seg, seg_sum, seg_count):
+def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bin_lut, x_seg,
+               field, clock_now, variable, log_c, passage_period, table, skew_index,
+               skew_weight, psi_wind, radius, scratch_index, scratch_seg,
+               seg_sum, seg_count, cache_clock, cache_factor):
     """Collect the cells one blade swept from (psi_from, H0) to (psi_to, H1).
 
     Angles are blade azimuths in the air frame (psi = 0 along -x); H0, H1
     the hub positions in the air frame, within one grid period of the
-    origin.  For every cell whose centre lies in the swept region within
-    ``outer`` (m) of the hub and outside the root cutout: its value now goes
-    to the scratch list with its segment (0..n-1 on the blade, n + j in
-    tip-side band j), and into that segment's sum.  The attenuation factor
-    is evaluated once per run of cells with the same last passage (and
-    segment, for the variable C, evaluated at the segment's mid radius
-    ``x_seg``).  Returns the number of cells collected.
+    origin.  The swept region is cut into radial bins by ``edge2`` (squared
+    radii, m^2: the n blade segments from the root cutout to the tip, then
+    the tip-side bands; ``bins`` of them), looked up by squared radius in
+    ``bin_lut`` (see ``radial_bin_table``).  For every cell whose centre lies
+    in the swept region inside the bins: its value now is written back with
+    the clock of this passage (the first half of Eq. 11), the cell goes to
+    the scratch list with its bin, and its value into that bin's sum.  The attenuation factor is
+    evaluated once per bin and last-passage clock (``cache_clock``,
+    ``cache_factor``; the variable C at the bin's mid radius ``x_seg``).
+    ``field`` is (N * N, 2): v_hit, clock_hit.  Returns the number of cells.
+
+    Each scan line is cut to the slice by its two bounding rays (half planes)
+    and the outer circle; along it the squared radius is updated
+    incrementally and its bin read from the table, so a cell costs a few
+    additions and no branch that depends on its radius.
     """
     count = 0
     capacity = scratch_index.shape[0]
@@ -71,14 +76,14 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, radius, cell, grid, root_cu
     pieces = int(math.ceil(span / (0.5 * math.pi) - 1e-12))
     if pieces < 1:
         pieces = 1
-    inv_seg_width = segments / (1.0 - root_cutout)
-    inv_radius = 1.0 / radius
-    inv_period = 1.0 / passage_period
-    root2 = (root_cutout * radius) ** 2
-    outer2 = outer * outer
-    cached_time = NEVER
-    cached_seg = -1
-    factor = 0.0
+    inner2 = edge2[0]
+    outer2 = edge2[bins]
+    outer = math.sqrt(outer2)
+    cell2 = cell * cell
+    for j in range(cache_clock.shape[0]):
+        cache_clock[j] = NEVER
+    lut_scale = (bin_lut.shape[0] - 1) / outer2
+    lut_last = bin_lut.shape[0] - 1
     for piece in range(pieces):
         fa = piece / pieces
         fb = (piece + 1) / pieces
@@ -93,6 +98,11 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, radius, cell, grid, root_cu
         eay = -math.sin(psa)
         ebx = -math.cos(psb)
         eby = -math.sin(psb)
+        # half planes  a1 px + c1 >= 0  (left of ray a),  a2 px + c2 > 0  (right of ray b)
+        a1 = -eay
+        a2 = eby
+        inv_a1 = 1.0 / a1 if a1 != 0.0 else 0.0
+        inv_a2 = 1.0 / a2 if a2 != 0.0 else 0.0
         # y extent of the pie slice
         ymin = min(hay, hby, hby + outer * eay, hby + outer * eby)
         ymax = max(hay, hby, hby + outer * eay, hby + outer * eby)
@@ -112,75 +122,65 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, radius, cell, grid, root_cu
             root = math.sqrt(disc)
             lo = hbx - root
             hi = hbx + root
-            # cross(e_a, P - H_a) >= 0  ->  a1 * px + c1 >= 0
-            a1 = -eay
             c1 = eax * (yc - hay) + eay * hax
             if a1 > 0.0:
-                lo = max(lo, -c1 / a1)
+                lo = max(lo, -c1 * inv_a1)
             elif a1 < 0.0:
-                hi = min(hi, -c1 / a1)
+                hi = min(hi, -c1 * inv_a1)
             elif c1 < 0.0:
                 continue
-            # cross(P - H_b, e_b) > 0  ->  a2 * px + c2 > 0
-            a2 = eby
             c2 = -eby * hbx - dyb * ebx
             if a2 > 0.0:
-                lo = max(lo, -c2 / a2)
+                lo = max(lo, -c2 * inv_a2)
             elif a2 < 0.0:
-                hi = min(hi, -c2 / a2)
+                hi = min(hi, -c2 * inv_a2)
             elif c2 <= 0.0:
                 continue
             col_lo = int(math.ceil(lo / cell - 0.5))
             col_hi = int(math.floor(hi / cell - 0.5))
+            if col_hi - col_lo + 1 > capacity - count:     # never with scratch_capacity
+                col_hi = col_lo + capacity - count - 1
+            if col_lo > col_hi:
+                continue
             grow = row
             if grow < 0:
                 grow += grid
             elif grow >= grid:
                 grow -= grid
             base = grow * grid
+            c = col_lo % grid
+            dxb = (col_lo + 0.5) * cell - hbx
+            r2 = dxb * dxb + dyb2
+            step2 = 2.0 * dxb * cell + cell2      # r2(col + 1) - r2(col)
             for col in range(col_lo, col_hi + 1):
-                dxb = (col + 0.5) * cell - hbx
-                r2 = dxb * dxb + dyb2
-                if r2 < root2 or r2 >= outer2:
-                    continue
-                x = math.sqrt(r2) * inv_radius
-                if x < 1.0:
-                    seg = int((x - root_cutout) * inv_seg_width)
-                    if seg >= segments:
-                        seg = segments - 1
-                else:
-                    band = int((x - 1.0) * cells_per_radius)
-                    if band >= tip_bands:
-                        continue
-                    seg = segments + band
-                if count >= capacity:
-                    continue
-                c = col
-                if c < 0:
-                    c += grid
-                elif c >= grid:
-                    c -= grid
-                index = base + c
-                value_hit = field_v.flat[index]
-                value = 0.0
-                if value_hit != 0.0:
-                    time_hit = field_t.flat[index]
-                    if time_hit != cached_time or (variable and seg != cached_seg):
-                        cached_time = time_hit
-                        cached_seg = seg
-                        if variable:
-                            depth = (descent_now - field_d.flat[index]) * inv_radius
-                            factor = attenuation_lookup(table, skew_index, skew_weight,
-                                                        x_seg[seg], psi_station, depth)
-                        else:
-                            factor = math.exp(log_c * (time_now - time_hit) * inv_period)
-                    value = value_hit * factor
-                scratch_index[count] = index
-                scratch_value[count] = value
-                scratch_seg[count] = seg
-                seg_sum[seg] += value
-                seg_count[seg] += 1
-                count += 1
+                k = int(r2 * lut_scale)
+                if k > lut_last:
+                    k = lut_last
+                seg = bin_lut[k]
+                if seg >= 0:
+                    index = base + c
+                    value = field[index, 0]
+                    if value != 0.0:
+                        clock_hit = field[index, 1]
+                        if clock_hit != cache_clock[seg]:
+                            cache_clock[seg] = clock_hit
+                            cache_factor[seg] = attenuation_factor(
+                                clock_hit, clock_now, variable, log_c, passage_period, table,
+                                skew_index, skew_weight, x_seg[seg], psi_station, radius)
+                        value *= cache_factor[seg]
+                    # the cell now holds its value at this passage; deposit() adds the blade's share
+                    field[index, 0] = value
+                    field[index, 1] = clock_now
+                    scratch_index[count] = index
+                    scratch_seg[count] = seg
+                    seg_sum[seg] += value
+                    seg_count[seg] += 1
+                    count += 1
+                r2 += step2
+                step2 += 2.0 * cell2
+                c += 1
+                if c == grid:
+                    c = 0
     return count
 
 
@@ -193,32 +193,26 @@ def _contains_angle(a, b, target):
 
 
 @njit(cache=True)
-def deposit(count, scratch_index, scratch_value, scratch_seg, segments, v_own, reversed_flow,
-            tip_upwash, field_v, field_t, field_d, time_now, descent_now):
-    """Second half of Eq. (11): each swept cell <- its value now + the blade's deposit.
+def deposit(count, scratch_index, scratch_seg, segments, v_own, reversed_flow, tip_upwash, field):
+    """Second half of Eq. (11): each swept cell += the blade's deposit.
 
     Blade cells receive v_ijk (the blade's own induced velocity at that
     segment); tip-side band cells the upwash of Eq. (14); cells in reversed
-    flow receive nothing (and keep decaying from their last passage).
+    flow receive nothing.
     """
     for j in range(count):
         seg = scratch_seg[j]
         if seg < segments:
             if reversed_flow[seg]:
                 continue
-            add = v_own[seg]
+            field[scratch_index[j], 0] += v_own[seg]
         else:
-            add = tip_upwash[seg - segments]
-        index = scratch_index[j]
-        field_v.flat[index] = scratch_value[j] + add
-        field_t.flat[index] = time_now
-        field_d.flat[index] = descent_now
+            field[scratch_index[j], 0] += tip_upwash[seg - segments]
 
 
 @njit(cache=True)
-def value_at(px, py, hx, hy, radius, cell, grid, field_v, field_t, field_d, time_now,
-             descent_now, variable, log_c, passage_period, table, skew_index, skew_weight,
-             psi_wind):
+def value_at(px, py, hx, hy, radius, cell, grid, field, clock_now, variable, log_c,
+             passage_period, table, skew_index, skew_weight, psi_wind):
     """Value now of the cell under air-frame point (px, py), hub at (hx, hy)."""
     col = int(math.floor(px / cell)) % grid
     row = int(math.floor(py / cell)) % grid
@@ -227,15 +221,16 @@ def value_at(px, py, hx, hy, radius, cell, grid, field_v, field_t, field_d, time
     x = math.sqrt(dx * dx + dy * dy) / radius
     psi = math.atan2(-dy, -dx) - psi_wind
     index = row * grid + col
-    return cell_value(field_v.flat[index], field_t.flat[index], field_d.flat[index], time_now,
-                      descent_now, variable, log_c, passage_period, table, skew_index,
-                      skew_weight, x, psi, radius)
+    if field[index, 0] == 0.0:
+        return 0.0
+    return field[index, 0] * attenuation_factor(field[index, 1], clock_now, variable, log_c,
+                                                passage_period, table, skew_index, skew_weight,
+                                                x, psi, radius)
 
 
 @njit(cache=True)
-def render(image, hx, hy, heading, radius, cell, grid, field_v, field_t, field_d, time_now,
-           descent_now, variable, log_c, passage_period, table, skew_index, skew_weight,
-           psi_wind):
+def render(image, hx, hy, heading, radius, cell, grid, field, clock_now, variable, log_c,
+           passage_period, table, skew_index, skew_weight, psi_wind):
     """Top view centred on the hub: image[row, col], rows toward -x, columns toward -y.
 
     Hub-frame point of pixel (row, col): x = (c - row) h, y = (c - col) h with
@@ -252,9 +247,19 @@ def render(image, hx, hy, heading, radius, cell, grid, field_v, field_t, field_d
             yh = (cc - c) * cell
             px = hx + ch * xh - sh * yh
             py = hy + sh * xh + ch * yh
-            image[r, c] = value_at(px, py, hx, hy, radius, cell, grid, field_v, field_t, field_d,
-                                   time_now, descent_now, variable, log_c, passage_period, table,
-                                   skew_index, skew_weight, psi_wind)
+            image[r, c] = value_at(px, py, hx, hy, radius, cell, grid, field, clock_now,
+                                   variable, log_c, passage_period, table, skew_index,
+                                   skew_weight, psi_wind)
+
+
+def radial_bin_table(edge2: np.ndarray, bins: int, size: int = 8192) -> np.ndarray:
+    """Bin of each squared radius r^2 = k * edge2[bins] / (size - 1): -1 inside the first
+    edge or beyond the last.  Quantisation moves a bin edge by at most
+    edge2[bins] / size in r^2 (a small fraction of a cell at the tip)."""
+    r2 = (np.arange(size) + 0.5) * edge2[bins] / (size - 1)
+    lut = np.searchsorted(edge2[: bins + 1], r2, side="right").astype(np.int32) - 1
+    lut[(r2 < edge2[0]) | (r2 >= edge2[bins])] = -1
+    return lut
 
 
 def scratch_capacity(azimuth_step: float, cells_per_radius: int, outer_x: float) -> int:
@@ -264,6 +269,13 @@ def scratch_capacity(azimuth_step: float, cells_per_radius: int, outer_x: float)
     return int(1.5 * area + 2.0 * perimeter + 64)
 
 
-def new_field(grid: int):
-    """(v_hit, t_hit, d_hit) arrays of an undisturbed field."""
-    return (np.zeros((grid, grid)), np.full((grid, grid), NEVER), np.zeros((grid, grid)))
+def new_field(grid: int) -> np.ndarray:
+    """An undisturbed field: (N * N, 2) of (v_hit, clock_hit), one row a cell."""
+    field = np.zeros((grid * grid, 2))
+    clear_field(field)
+    return field
+
+
+def clear_field(field: np.ndarray) -> None:
+    field[:, 0] = 0.0
+    field[:, 1] = NEVER

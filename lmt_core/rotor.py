@@ -37,7 +37,7 @@ from .baselines import momentum_velocity, pitt_peters_step, uniform_velocity
 from .blade import (elliptic_averages, flap_damping, march_blade, segment_edges,
                     tip_upwash_factors)
 from .config import SHAPE_FIELDS, RotorConfig
-from .field import NEVER, deposit, new_field, render, scratch_capacity, sweep_read, value_at
+from .field import clear_field, deposit, radial_bin_table, new_field, render, scratch_capacity, sweep_read, value_at
 from .flapping import newmark_step
 
 __all__ = ["Rotor", "RotorOutput"]
@@ -94,12 +94,12 @@ class RotorOutput:
 
 
 @njit(cache=True)
-def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
              tip_factor, table,
              beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
              inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
-             field_v, field_t, field_d, scratch_index, scratch_value, scratch_seg,
-             seg_sum, seg_count, out):
+             field, scratch_index, scratch_seg,
+             seg_sum, seg_count, cache_clock, cache_factor, out):
     """One azimuth increment.  All arrays preallocated; nothing is allocated."""
     R = par[P_R]
     b = int(par[P_B])
@@ -179,7 +179,8 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
     if descent_rate < 0.0:
         descent_rate = 0.0
     st[S_DESC] += descent_rate * dt
-    descent = st[S_DESC]
+    # the attenuation clock of the field: descent (variable C) or time (constant C)
+    clock = st[S_DESC] if variable else t_now
     inplane = math.sqrt(u * u + v * v)
     lam = descent_rate / tip_speed
     mu = inplane / tip_speed
@@ -231,7 +232,7 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
     dr = (edges[1] - edges[0]) * R
     half_rho_ca = 0.5 * rho * par[P_CHORD] * par[P_A]
     half_rho_cd = 0.5 * rho * par[P_CHORD] * par[P_CD0]
-    outer = R * (1.0 + (ntip / par[P_CPR] if par[P_TIPUP] > 0.5 else 0.0))
+    bins = n + ntip if par[P_TIPUP] > 0.5 else n
     # uniform inflow: thrust linear in v -> solve with momentum first
     v_uniform = st[S_VUNI]
     if model == 1:
@@ -273,12 +274,10 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
                 seg_count[j] = 0
             psi_air_from = psi_prev + two_pi * k / b + head_prev
             psi_air_to = psi_k + head_now
-            count = sweep_read(psi_air_from, psi_air_to, hx0, hy0, hx1, hy1, R, cell, grid,
-                               par[P_XR], n, ntip, par[P_CPR], outer, x_seg, field_v, field_t,
-                               field_d,
-                               t_now, descent, variable, log_c, passage, table, skew_index,
-                               skew_weight, psi_wind_air, scratch_index, scratch_value,
-                               scratch_seg, seg_sum, seg_count)
+            count = sweep_read(psi_air_from, psi_air_to, hx0, hy0, hx1, hy1, cell, grid, edge2,
+                               bins, bin_lut, x_seg, field, clock, variable, log_c, passage, table,
+                               skew_index, skew_weight, psi_wind_air, R, scratch_index,
+                               scratch_seg, seg_sum, seg_count, cache_clock, cache_factor)
             ea = psi_air_to
             for i in range(n):
                 if seg_count[i] > 0:
@@ -286,8 +285,8 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
                 else:
                     rr = R * x_mid[i]
                     v_field[i] = value_at(hx1 - rr * math.cos(ea), hy1 - rr * math.sin(ea), hx1,
-                                          hy1, R, cell, grid, field_v, field_t, field_d, t_now,
-                                          descent, variable, log_c, passage, table, skew_index,
+                                          hy1, R, cell, grid, field, clock, variable, log_c,
+                                          passage, table, skew_index,
                                           skew_weight, psi_wind_air)
             march_blade(edges, x_mid, ax, a1, R, par[P_CHORD], par[P_A], rho, om, vt, normal,
                         pitch, v_field, dv[k], v_own[k], airload[k], phi[k], reversed_flow)
@@ -302,8 +301,8 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
             else:
                 for j in range(ntip):
                     tip_upwash[j] = 0.0
-            deposit(count, scratch_index, scratch_value, scratch_seg, n, v_own[k], reversed_flow,
-                    tip_upwash, field_v, field_t, field_d, t_now, descent)
+            deposit(count, scratch_index, scratch_seg, n, v_own[k], reversed_flow, tip_upwash,
+                    field)
         else:
             for i in range(n):
                 if model == 1:
@@ -437,20 +436,20 @@ def _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax
 
 
 @njit(cache=True)
-def _run(steps, par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+def _run(steps, par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
          tip_factor, table,
          beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
          inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
-         field_v, field_t, field_d, scratch_index, scratch_value, scratch_seg,
-         seg_sum, seg_count, out, out_rows, beta_rows, beta_dot_rows):
+         field, scratch_index, scratch_seg,
+         seg_sum, seg_count, cache_clock, cache_factor, out, out_rows, beta_rows, beta_dot_rows):
     """``steps`` increments with constant inputs; row j of the outputs is step j."""
     for j in range(steps):
-        _advance(par, st, inputs, edges, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
+        _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
                  tip_factor, table,
                  beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
                  inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch,
-                 tip_upwash, field_v, field_t, field_d, scratch_index, scratch_value,
-                 scratch_seg, seg_sum, seg_count, out)
+                 tip_upwash, field, scratch_index,
+                 scratch_seg, seg_sum, seg_count, cache_clock, cache_factor, out)
         for m in range(out.shape[0]):
             out_rows[j, m] = out[m]
         for k in range(beta.shape[0]):
@@ -478,7 +477,11 @@ class Rotor:
         if self._tip_factor.shape[0] == 0:
             self._tip_factor = np.zeros((1, n))
         ntip = self._tip_factor.shape[0]
-        # radius at which the variable C is read: segment and tip-band mid points
+        # radial bins of the sweep: segments, then tip-side bands; their squared
+        # edge radii (m^2) and the radius at which the variable C is read
+        band_edges = 1.0 + np.arange(1, ntip + 1) / cfg.cells_per_radius
+        self._edge2 = (np.concatenate([self._edges, band_edges]) * cfg.radius) ** 2
+        self._bin_lut = radial_bin_table(self._edge2, n + ntip if cfg.tip_upwash else n)
         self._x_seg = np.concatenate([self._x_mid,
                                       1.0 + (np.arange(ntip) + 0.5) / cfg.cells_per_radius])
         self._grid = 2 * int(math.ceil(cfg.field_extent * cfg.cells_per_radius))
@@ -504,14 +507,15 @@ class Rotor:
         self._normal = np.zeros(n)
         self._pitch = np.zeros(n)
         self._tip_upwash = np.zeros(ntip)
-        self._field_v, self._field_t, self._field_d = new_field(self._grid)
+        self._field = new_field(self._grid)
         outer = 1.0 + (cfg.tip_upwash_extent if cfg.tip_upwash else 0.0)
         cap = scratch_capacity(cfg.azimuth_step, cfg.cells_per_radius, outer)
         self._scratch_index = np.zeros(cap, dtype=np.int64)
-        self._scratch_value = np.zeros(cap)
         self._scratch_seg = np.zeros(cap, dtype=np.int32)
         self._seg_sum = np.zeros(n + ntip)
         self._seg_count = np.zeros(n + ntip, dtype=np.int64)
+        self._cache_clock = np.zeros(n + ntip)
+        self._cache_factor = np.zeros(n + ntip)
         self._out = np.zeros(N_OUT)
         self._image = np.zeros((self._grid, self._grid), dtype=np.float64)
         self.reset()
@@ -570,15 +574,19 @@ class Rotor:
         Numbers (pitch geometry, rotor speed, air density, attenuation ...)
         may change; the shape fields (``SHAPE_FIELDS``: blades, segments, grid)
         may not, and neither may ``root_cutout`` (it fixes the segment layout):
-        those raise ``ValueError``.
+        those raise ``ValueError``.  Switching ``attenuation`` between variable
+        and constant restarts the field (undisturbed air).
         """
         for name in SHAPE_FIELDS + ("root_cutout",):
             old, new = getattr(self._config, name), getattr(config, name)
             if old != new:
                 raise ValueError(f"{name}: {new!r} cannot change while running (is {old!r}); "
                                  "it fixes array sizes -- make a new Rotor")
+        restart_field = config.attenuation != self._config.attenuation
         self._config = config
         self._fill_parameters()
+        if restart_field:    # the cells' clocks change meaning (time <-> descent)
+            clear_field(self._field)
 
     # -- state --------------------------------------------------------------
     def reset(self) -> None:
@@ -595,9 +603,7 @@ class Rotor:
                               if self._config.flapping else 0.0)
         for a in (self._inflow, self._airload, self._dv, self._v_own, self._phi):
             a[:] = 0.0
-        self._field_v[:] = 0.0
-        self._field_t[:] = NEVER
-        self._field_d[:] = 0.0
+        clear_field(self._field)
         self._out[:] = 0.0
 
     @property
@@ -629,14 +635,16 @@ class Rotor:
         self._inputs[:] = new
 
     def _kernel_arrays(self):
-        return (self._par, self._st, self._inputs, self._edges, self._x_mid, self._x_seg,
+        return (self._par, self._st, self._inputs, self._edges, self._edge2, self._bin_lut,
+                self._x_mid,
+                self._x_seg,
                 self._pitch_scale, self._pitch_offset, self._ax, self._a1,
                 self._tip_factor, self._table, self._beta, self._beta_dot, self._beta_ddot,
                 self._flap_force, self._flap_force_prev, self._inflow, self._airload, self._dv, self._v_own,
                 self._v_field, self._phi, self._reversed, self._normal, self._pitch,
-                self._tip_upwash, self._field_v, self._field_t, self._field_d,
-                self._scratch_index, self._scratch_value, self._scratch_seg, self._seg_sum,
-                self._seg_count, self._out)
+                self._tip_upwash, self._field,
+                self._scratch_index, self._scratch_seg, self._seg_sum,
+                self._seg_count, self._cache_clock, self._cache_factor, self._out)
 
     def step(self, collective=0.0, cyclic_cos=0.0, cyclic_sin=0.0, hub_velocity=(0.0, 0.0, 0.0),
              hub_rates=(0.0, 0.0, 0.0)) -> RotorOutput:
@@ -726,7 +734,8 @@ class Rotor:
         psi_wind = (math.atan2(v, u) if mu > 0 else 0.0) + st[S_HEAD]
         c_const = max(self._out[O_ATT], 1e-12) if self._out[O_ATT] > 0 else 1e-12
         render(self._image, st[S_HX], st[S_HY], st[S_HEAD], R, R / cfg.cells_per_radius,
-               self._grid, self._field_v, self._field_t, self._field_d, st[S_T], st[S_DESC],
+               self._grid, self._field,
+               st[S_DESC] if cfg.attenuation == "variable" else st[S_T],
                cfg.attenuation == "variable", math.log(c_const), self._par[P_TP], self._table,
                si, sw, psi_wind)
         image = self._image.astype(np.float32)
