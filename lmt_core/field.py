@@ -62,7 +62,9 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
     the clock of this passage (the first half of Eq. 11), the cell goes to
     the scratch list with its bin, and its value into that bin's sum.  The attenuation factor is
     evaluated once per bin and last-passage clock (``cache_clock``,
-    ``cache_factor``; the variable C at the bin's mid radius ``x_seg``).
+    ``cache_factor``: two slots per bin, since in forward flight neighbouring
+    cells were often passed by two different blades; the variable C at the
+    bin's mid radius ``x_seg``).
     ``field`` is (N * N, 2): v_hit, clock_hit.  Returns the number of cells.
 
     Each scan line is cut to the slice by its two bounding rays (half planes)
@@ -162,12 +164,19 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
                     value = field[index, 0]
                     if value != 0.0:
                         clock_hit = field[index, 1]
-                        if clock_hit != cache_clock[seg]:
-                            cache_clock[seg] = clock_hit
-                            cache_factor[seg] = attenuation_factor(
-                                clock_hit, clock_now, variable, log_c, passage_period, table,
-                                skew_index, skew_weight, x_seg[seg], psi_station, radius)
-                        value *= cache_factor[seg]
+                        slot = 2 * seg
+                        if clock_hit != cache_clock[slot]:
+                            slot += 1
+                            if clock_hit != cache_clock[slot]:
+                                # miss: the older entry of this bin moves to the second slot
+                                slot -= 1
+                                cache_clock[slot + 1] = cache_clock[slot]
+                                cache_factor[slot + 1] = cache_factor[slot]
+                                cache_clock[slot] = clock_hit
+                                cache_factor[slot] = attenuation_factor(
+                                    clock_hit, clock_now, variable, log_c, passage_period, table,
+                                    skew_index, skew_weight, x_seg[seg], psi_station, radius)
+                        value *= cache_factor[slot]
                     # the cell now holds its value at this passage; deposit() adds the blade's share
                     field[index, 0] = value
                     field[index, 1] = clock_now
