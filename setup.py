@@ -61,7 +61,7 @@ setup(
         "console_scripts": [
             "rotor_node = lmt_ros.rotor_node:main",
             "lmt-demo = lmt_core.demo:main",
-            "lmt-validate = lmt_ros.validate:main",
+            "lmt-validate = lmt_core.validation:main",
             "lmt-scenario = lmt_ros.scenario:main",
             "lmt-record = lmt_ros.record:main",
             "lmt-plot = lmt_ros.plot:main",
