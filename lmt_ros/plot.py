@@ -329,6 +329,21 @@ def _time_axis(run: Run) -> None:
     run.dt = dt
 
 
+def _image_geometry(run: Run):
+    """(cell_size m, hub_row, hub_col) from the node's /diagnostics, or None."""
+    cols = [_find_diag(run.diag, (k,)) for k in ("image_cell_size", "image_hub_row",
+                                                 "image_hub_col")]
+    if None in cols:
+        return None
+    vals = []
+    for c in cols:
+        v = run.diag[c][np.isfinite(run.diag[c])]
+        if v.size == 0:
+            return None
+        vals.append(float(v[-1]))
+    return tuple(vals) if vals[0] > 0 else None
+
+
 def _ct(run: Run, consts: dict) -> Optional[np.ndarray]:
     need = ("radius", "omega", "air_density")
     if not all(k in consts for k in need):
@@ -422,6 +437,7 @@ def write_plots(run: Run, out: Path, ct: Optional[np.ndarray], title: str) -> No
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.patches  # noqa: F401
     import matplotlib.pyplot as plt
 
     xlabel = "model time [s]" if run.lockstep else "time [s]"
@@ -510,12 +526,29 @@ def write_plots(run: Run, out: Path, ct: Optional[np.ndarray], title: str) -> No
     fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.4 * rows), squeeze=False)
     if n:
         vmax = max(float(np.nanmax(np.abs(a))) for _, _, a in run.frames) or 1.0
+        geom = _image_geometry(run)
         im = None
         for ax, (_, t, a) in zip(axes.flat, run.frames):
-            im = ax.imshow(a, cmap="RdBu_r", vmin=-vmax, vmax=vmax, interpolation="nearest")
+            kw = {}
+            if geom is not None:
+                cell, hr, hc = geom
+                h, w = a.shape
+                # pixel (i, j) is at x = (hub_row - i) cell, y = (hub_col - j) cell (docs/node.md)
+                kw["extent"] = [(hc + 0.5) * cell, (hc - w + 0.5) * cell,
+                                (hr - h + 0.5) * cell, (hr + 0.5) * cell]
+            im = ax.imshow(a, cmap="RdBu_r", vmin=-vmax, vmax=vmax, interpolation="nearest", **kw)
             ax.set_title(f"t = {t:.3f} s", fontsize="small")
-            ax.set_xticks([])
-            ax.set_yticks([])
+            if geom is not None:
+                radius = run.consts.get("radius")
+                if radius:
+                    ax.add_patch(matplotlib.patches.Circle((0, 0), radius, fill=False, lw=0.6,
+                                                           ls="--", color="k"))
+                ax.set_xlabel("y, left [m]", fontsize="x-small")
+                ax.set_ylabel("x, forward [m]", fontsize="x-small")
+                ax.tick_params(labelsize="x-small")
+            else:
+                ax.set_xticks([])
+                ax.set_yticks([])
         for ax in list(axes.flat)[n:]:
             ax.axis("off")
         fig.colorbar(im, ax=axes.ravel().tolist(), label="induced velocity [m/s, + down]",

@@ -80,10 +80,10 @@ def test_plot_without_rotor_constants_uses_flags(tmp_path):
     assert "c_t" not in _rows(out / "wrench.csv")[0]          # nothing to compute C_T from
     assert plot.main([str(bag), "-o", str(out), "--quiet", "--radius", "1", "--omega", "40",
                       "--air-density", "1.225"]) == 0
-    assert "c_t" in _rows(out / "wrench.csv")[0]
-    assert plot.main([str(bag), "-o", str(out), "--quiet", "--params-file",
-                      str(ROOT / "config" / "tiny.yaml")]) == 0
-    assert "c_t" in _rows(out / "wrench.csv")[0]
+    assert float(_rows(out / "wrench.csv")[0]["c_t"]) == pytest.approx(
+        100.0 / (1.225 * math.pi * 40.0**2))
+    consts = plot._consts_from_preset(str(ROOT / "config" / "tiny.yaml"))
+    assert consts["radius"] == 1.0 and consts["omega"] == 40.0 and consts["air_density"] == 1.225
 
 
 def test_plot_namespace_selection(tmp_path):
@@ -127,17 +127,25 @@ def _damaged(kind, bag, tmp_path):
 @pytest.mark.parametrize("kind", ["missing", "empty_dir", "no_metadata", "truncated",
                                   "truncated_tail", "zero_bytes", "garbage", "corrupt_chunk",
                                   "bad_metadata"])
-def test_plot_damaged_bag_one_line_error_nothing_written(kind, bag, tmp_path):
+def test_plot_damaged_bag_one_line_error_nothing_written(kind, bag, tmp_path, capsys):
     src = _damaged(kind, bag, tmp_path)
+    out = tmp_path / "out"
+    assert plot.main([str(src), "-o", str(out)]) == 1, kind
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("lmt-plot: error: "), (kind, err)
+    assert not out.exists(), kind
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out")], kind
+
+
+def test_plot_cli_truncated_bag_exit_1(bag, tmp_path):
+    src = _damaged("truncated", bag, tmp_path)
     out = tmp_path / "out"
     r = subprocess.run([sys.executable, "-m", "lmt_ros.plot", str(src), "-o", str(out)],
                        cwd=ROOT, env=env(), capture_output=True, text=True, timeout=120)
-    assert r.returncode == 1, (kind, r.stderr)
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("lmt-plot: error: "), (kind, r.stderr)
-    assert "Traceback" not in r.stderr
-    assert not out.exists(), kind
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out")], kind
+    assert r.returncode == 1
+    assert r.stderr.strip().count("\n") == 0 and "truncated or corrupt" in r.stderr
+    assert "Traceback" not in r.stderr and not out.exists()
 
 
 def test_plot_existing_report_survives_a_failure(bag, tmp_path):
