@@ -113,7 +113,7 @@ class RotorNode(Node):
         self._epoch_ns: Optional[int] = None   # realtime: ROS time (ns) of model time 0
         self._last = None                      # last RotorOutput (fields of the last step)
         self._last_loads_t = -math.inf
-        self._last_image_t = -math.inf
+        self._next_image_t = 0.0
         self._steps = 0
         self._overruns = 0
         self._clock_jumps = 0
@@ -328,15 +328,17 @@ class RotorNode(Node):
         n = len(times)
         period = 1.0 / self._loads_rate_max if self._loads_rate_max > 0.0 else 0.0
         epoch = self._epoch_ns
-        half = 0.5 * dt
         for i in range(n):
             t = float(times[i])
-            if t - self._last_loads_t >= period - half:
+            if t - self._last_loads_t >= period - 1e-9:     # a cap: never faster
                 self._last_loads_t = t
                 self._publish_loads(out, i, _stamp(epoch + round(t * 1e9)))
-        if (self._image_rate > 0.0
-                and self._model_time - self._last_image_t >= 1.0 / self._image_rate - half):
-            self._last_image_t = self._model_time
+        if self._image_rate > 0.0 and self._model_time >= self._next_image_t - 1e-9:
+            # a rate: on average exactly image_rate, each image at the step that reaches it
+            image_period = 1.0 / self._image_rate
+            self._next_image_t += image_period
+            if self._next_image_t <= self._model_time:
+                self._next_image_t = self._model_time + image_period
             if self._pub_image.get_subscription_count():   # no subscriber: skip the render
                 self._publish_image(_stamp(epoch + round(self._model_time * 1e9)))
         self._tick_max = max(self._tick_max, time.perf_counter() - tick0)
@@ -469,7 +471,7 @@ class RotorNode(Node):
         self._epoch_ns = None
         self._last = None
         self._last_loads_t = -math.inf
-        self._last_image_t = -math.inf
+        self._next_image_t = 0.0
         self._diag_prev = None
         response.success = True
         response.message = "rotor reset to its initial state, model time 0"

@@ -177,3 +177,17 @@ def test_parameter_update_takes_effect_at_next_step(harness_factory):
     st = [stamp_ns(m.header.stamp) for m in h.msgs["wrench"]]
     new_dt = tiny_config(omega=60.0).time_step * 1e9
     assert abs((st[2] - st[1]) - new_dt) <= 2
+
+
+def test_a_burst_of_commands_loses_none(harness_factory):
+    """Reliable, deep lockstep subscription: 300 commands sent at once, 300 replies."""
+    h = harness_factory(clock_mode="lockstep", lockstep_steps=1, image_rate=0.0)
+    h.wait_connected()
+    for k in range(300):
+        h.pitch(collective=(6 + (k % 5)) * DEG)
+    assert h.spin_until(lambda: h.count() >= 300, 30.0)
+    h.spin_for(0.2)
+    assert h.count() == 300
+    assert h.count("induced_velocity") == 0          # image_rate 0: no image
+    dt = tiny_config().time_step * 1e9
+    assert abs(stamp_ns(h.msgs["wrench"][-1].header.stamp) - 300 * dt) <= 300

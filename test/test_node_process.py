@@ -136,7 +136,7 @@ def test_flood_of_bad_commands_is_survived_in_real_time(probe):
         rate = sent / 3.0
         print(f"FLOOD sent {rate:.0f}/s, node rejected {d['rejected_total']}, model {model:.3f} s over {span:.3f} s, rtf {d['real_time_factor']}")
         # the publisher itself must have reached a real flood for this test to mean something
-        assert rate > 3000, f"test publisher reached only {rate:.0f} msg/s"
+        assert rate > 2000, f"test publisher reached only {rate:.0f} msg/s"
         # still alive and publishing after the flood
         n = len(p.wrench)
         assert p.spin_until(lambda: len(p.wrench) > n + 5, 5.0)

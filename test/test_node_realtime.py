@@ -74,7 +74,6 @@ def test_use_sim_time_follows_a_published_clock(harness_factory):
     published = []
     end = time.monotonic() + 1.0
     while time.monotonic() < end:
-        sec = int(t_sim)
         clock_pub.publish(Clock(clock=dict_time(t_sim)))
         published.append(t_sim)
         t_sim += 0.02
@@ -97,3 +96,17 @@ def dict_time(t):
 
     ns = round(t * 1e9)
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def test_loads_rate_cap(harness_factory):
+    h = harness_factory(loads_rate_max=20.0, image_rate=0.0)
+    h.wait_connected()
+    assert h.spin_until(lambda: h.count() >= 2, 5.0)
+    n0, t0 = h.count(), time.monotonic()
+    h.spin_for(2.0)
+    rate = (h.count() - n0) / (time.monotonic() - t0)
+    # 20 Hz cap on a 76 steps/s model: every 4th step (19.1 Hz) -- never faster than the cap
+    assert 15.0 <= rate <= 21.0, rate
+    assert h.count("induced_velocity") == 0
+    for topic in ("wrench/aero", "flapping", "flapping/tip_path_plane"):
+        assert abs(h.count(topic) - h.count()) <= 1
