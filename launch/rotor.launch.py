@@ -39,8 +39,7 @@ def _rotor_node(context):
         name="rotor_node",
         namespace=LaunchConfiguration("namespace").perform(context),
         parameters=[preset, overrides],
-        arguments=["--ros-args", "--log-level",
-                   LaunchConfiguration("log_level").perform(context)],
+        ros_arguments=["--log-level", LaunchConfiguration("log_level").perform(context)],
         output="screen",
         emulate_tty=True,
     )]
