@@ -5,9 +5,13 @@
     ros2 launch lmt_ros rotor.launch.py preset:=/path/to/my_rotor.yaml clock_mode:=lockstep
 
 ``preset`` is a preset name (a file ``<name>.yaml`` in the package's installed
-``config/``) or a path to a ``ros__parameters`` YAML file.
+``config/``) or a path to a ``ros__parameters`` YAML file.  Its parameters are
+passed to the node whatever node key the file uses (``rotor_node:``,
+``/**/rotor_node:``, ``/**:``), so a preset also applies under a namespace.
 """
 import os
+
+import yaml
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
@@ -20,6 +24,15 @@ def _preset_path(preset: str) -> str:
     if preset.endswith((".yaml", ".yml")):
         return preset
     return os.path.join(get_package_share_directory("lmt_ros"), "config", preset + ".yaml")
+
+
+def _preset_parameters(path: str) -> dict:
+    with open(path, encoding="utf-8") as f:
+        data = yaml.safe_load(f) or {}
+    for value in data.values():
+        if isinstance(value, dict) and isinstance(value.get("ros__parameters"), dict):
+            return dict(value["ros__parameters"])
+    raise RuntimeError(f"preset: {path} has no ros__parameters section")
 
 
 def _rotor_node(context):
@@ -38,7 +51,7 @@ def _rotor_node(context):
         executable="rotor_node",
         name="rotor_node",
         namespace=LaunchConfiguration("namespace").perform(context),
-        parameters=[preset, overrides],
+        parameters=[_preset_parameters(preset), overrides],
         ros_arguments=["--log-level", LaunchConfiguration("log_level").perform(context)],
         output="screen",
         emulate_tty=True,

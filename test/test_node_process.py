@@ -161,3 +161,22 @@ def test_launch_file_parses_and_starts_rotor_node_with_a_preset():
                for a in n.names} | {n.module for n in ast.walk(tree)
                                     if isinstance(n, ast.ImportFrom)}
     assert "launch_ros.actions" in imports
+
+
+def test_launch_file_reads_any_preset_key():
+    """The launch file's preset reader (plain Python + yaml) handles both preset styles."""
+    import yaml
+
+    from lmt_ros.params import rotor_parameter_names
+
+    src = (ROOT / "launch" / "rotor.launch.py").read_text()
+    tree = ast.parse(src)
+    fn = next(n for n in tree.body if isinstance(n, ast.FunctionDef)
+              and n.name == "_preset_parameters")
+    scope = {"yaml": yaml}
+    exec(compile(ast.Module(body=[fn], type_ignores=[]), "rotor.launch.py", "exec"), scope)
+    read = scope["_preset_parameters"]
+    default = read(str(ROOT / "config" / "default.yaml"))     # key "rotor_node:"
+    tiny = read(str(TINY))                                      # key "/**/rotor_node:"
+    assert tiny["blades"] == 3 and default["blades"] == 4
+    assert set(rotor_parameter_names()) & set(default)
