@@ -33,6 +33,7 @@ from numba import njit
 from .attenuation import attenuation_lookup
 
 NEVER = -1.0e300   # clock of a cell no blade has passed (its v_hit is 0)
+BIN_LIMIT = 4096   # radial bins per sweep at most (scratch packs cell * BIN_LIMIT + bin)
 
 
 @njit(cache=True, inline="always")
@@ -48,8 +49,8 @@ def attenuation_factor(clock_hit, clock_now, variable, log_c, passage_period, ta
 @njit(cache=True)
 def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bin_lut, x_seg,
                field, clock_now, variable, log_c, passage_period, table, skew_index,
-               skew_weight, psi_wind, radius, scratch_index, scratch_seg,
-               seg_sum, seg_count, cache_clock, cache_factor):
+               skew_weight, psi_wind, radius, scratch, seg_sum, seg_count, cache_clock,
+               cache_factor):
     """Collect the cells one blade swept from (psi_from, H0) to (psi_to, H1).
 
     Angles are blade azimuths in the air frame (psi = 0 along -x); H0, H1
@@ -65,7 +66,8 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
     ``cache_factor``: two slots per bin, since in forward flight neighbouring
     cells were often passed by two different blades; the variable C at the
     bin's mid radius ``x_seg``).
-    ``field`` is (N * N, 2): v_hit, clock_hit.  Returns the number of cells.
+    ``field`` holds (v_hit, clock_hit) of cell i at 2i, 2i + 1; ``scratch`` gets
+    cell * BIN_LIMIT + bin.  Returns the number of cells.
 
     Each scan line is cut to the slice by its two bounding rays (half planes)
     and the outer circle; along it the squared radius is updated
@@ -73,7 +75,7 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
     additions and no branch that depends on its radius.
     """
     count = 0
-    capacity = scratch_index.shape[0]
+    capacity = scratch.shape[0]
     span = psi_to - psi_from
     pieces = int(math.ceil(span / (0.5 * math.pi) - 1e-12))
     if pieces < 1:
@@ -161,9 +163,9 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
                 seg = bin_lut[k]
                 if seg >= 0:
                     index = base + c
-                    value = field[index, 0]
+                    value = field[2 * index]
                     if value != 0.0:
-                        clock_hit = field[index, 1]
+                        clock_hit = field[2 * index + 1]
                         slot = 2 * seg
                         if clock_hit != cache_clock[slot]:
                             slot += 1
@@ -178,10 +180,9 @@ def sweep_read(psi_from, psi_to, hx0, hy0, hx1, hy1, cell, grid, edge2, bins, bi
                                     skew_index, skew_weight, x_seg[seg], psi_station, radius)
                         value *= cache_factor[slot]
                     # the cell now holds its value at this passage; deposit() adds the blade's share
-                    field[index, 0] = value
-                    field[index, 1] = clock_now
-                    scratch_index[count] = index
-                    scratch_seg[count] = seg
+                    field[2 * index] = value
+                    field[2 * index + 1] = clock_now
+                    scratch[count] = index * BIN_LIMIT + seg
                     seg_sum[seg] += value
                     seg_count[seg] += 1
                     count += 1
@@ -202,7 +203,7 @@ def _contains_angle(a, b, target):
 
 
 @njit(cache=True)
-def deposit(count, scratch_index, scratch_seg, segments, v_own, reversed_flow, tip_upwash, field):
+def deposit(count, scratch, segments, v_own, reversed_flow, tip_upwash, field):
     """Second half of Eq. (11): each swept cell += the blade's deposit.
 
     Blade cells receive v_ijk (the blade's own induced velocity at that
@@ -210,13 +211,14 @@ def deposit(count, scratch_index, scratch_seg, segments, v_own, reversed_flow, t
     flow receive nothing.
     """
     for j in range(count):
-        seg = scratch_seg[j]
+        index = scratch[j] // BIN_LIMIT
+        seg = scratch[j] - index * BIN_LIMIT
         if seg < segments:
             if reversed_flow[seg]:
                 continue
-            field[scratch_index[j], 0] += v_own[seg]
+            field[2 * index] += v_own[seg]
         else:
-            field[scratch_index[j], 0] += tip_upwash[seg - segments]
+            field[2 * index] += tip_upwash[seg - segments]
 
 
 @njit(cache=True)
@@ -230,9 +232,9 @@ def value_at(px, py, hx, hy, radius, cell, grid, field, clock_now, variable, log
     x = math.sqrt(dx * dx + dy * dy) / radius
     psi = math.atan2(-dy, -dx) - psi_wind
     index = row * grid + col
-    if field[index, 0] == 0.0:
+    if field[2 * index] == 0.0:
         return 0.0
-    return field[index, 0] * attenuation_factor(field[index, 1], clock_now, variable, log_c,
+    return field[2 * index] * attenuation_factor(field[2 * index + 1], clock_now, variable, log_c,
                                                 passage_period, table, skew_index, skew_weight,
                                                 x, psi, radius)
 
@@ -279,12 +281,12 @@ def scratch_capacity(azimuth_step: float, cells_per_radius: int, outer_x: float)
 
 
 def new_field(grid: int) -> np.ndarray:
-    """An undisturbed field: (N * N, 2) of (v_hit, clock_hit), one row a cell."""
-    field = np.zeros((grid * grid, 2))
+    """An undisturbed field: 2 N^2 floats, (v_hit, clock_hit) of cell i at 2i, 2i + 1."""
+    field = np.zeros(2 * grid * grid)
     clear_field(field)
     return field
 
 
 def clear_field(field: np.ndarray) -> None:
-    field[:, 0] = 0.0
-    field[:, 1] = NEVER
+    field[0::2] = 0.0
+    field[1::2] = NEVER

@@ -98,8 +98,7 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
              tip_factor, table,
              beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
              inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
-             field, scratch_index, scratch_seg,
-             seg_sum, seg_count, cache_clock, cache_factor, out):
+             field, scratch, seg_sum, seg_count, cache_clock, cache_factor, out):
     """One azimuth increment.  All arrays preallocated; nothing is allocated."""
     R = par[P_R]
     b = int(par[P_B])
@@ -276,8 +275,8 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
             psi_air_to = psi_k + head_now
             count = sweep_read(psi_air_from, psi_air_to, hx0, hy0, hx1, hy1, cell, grid, edge2,
                                bins, bin_lut, x_seg, field, clock, variable, log_c, passage, table,
-                               skew_index, skew_weight, psi_wind_air, R, scratch_index,
-                               scratch_seg, seg_sum, seg_count, cache_clock, cache_factor)
+                               skew_index, skew_weight, psi_wind_air, R, scratch, seg_sum,
+                               seg_count, cache_clock, cache_factor)
             ea = psi_air_to
             for i in range(n):
                 if seg_count[i] > 0:
@@ -301,8 +300,7 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
             else:
                 for j in range(ntip):
                     tip_upwash[j] = 0.0
-            deposit(count, scratch_index, scratch_seg, n, v_own[k], reversed_flow, tip_upwash,
-                    field)
+            deposit(count, scratch, n, v_own[k], reversed_flow, tip_upwash, field)
         else:
             for i in range(n):
                 if model == 1:
@@ -440,16 +438,15 @@ def _run(steps, par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scal
          tip_factor, table,
          beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
          inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch, tip_upwash,
-         field, scratch_index, scratch_seg,
-         seg_sum, seg_count, cache_clock, cache_factor, out, out_rows, beta_rows, beta_dot_rows):
+         field, scratch, seg_sum, seg_count, cache_clock, cache_factor, out, out_rows, beta_rows,
+         beta_dot_rows):
     """``steps`` increments with constant inputs; row j of the outputs is step j."""
     for j in range(steps):
         _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
                  tip_factor, table,
                  beta, beta_dot, beta_ddot, flap_force, flap_force_prev,
                  inflow, airload, dv, v_own, v_field, phi, reversed_flow, normal, pitch,
-                 tip_upwash, field, scratch_index,
-                 scratch_seg, seg_sum, seg_count, cache_clock, cache_factor, out)
+                 tip_upwash, field, scratch, seg_sum, seg_count, cache_clock, cache_factor, out)
         for m in range(out.shape[0]):
             out_rows[j, m] = out[m]
         for k in range(beta.shape[0]):
@@ -510,8 +507,7 @@ class Rotor:
         self._field = new_field(self._grid)
         outer = 1.0 + (cfg.tip_upwash_extent if cfg.tip_upwash else 0.0)
         cap = scratch_capacity(cfg.azimuth_step, cfg.cells_per_radius, outer)
-        self._scratch_index = np.zeros(cap, dtype=np.int64)
-        self._scratch_seg = np.zeros(cap, dtype=np.int32)
+        self._scratch = np.zeros(cap, dtype=np.int64)
         self._seg_sum = np.zeros(n + ntip)
         self._seg_count = np.zeros(n + ntip, dtype=np.int64)
         self._cache_clock = np.zeros(2 * (n + ntip))
@@ -643,7 +639,7 @@ class Rotor:
                 self._flap_force, self._flap_force_prev, self._inflow, self._airload, self._dv, self._v_own,
                 self._v_field, self._phi, self._reversed, self._normal, self._pitch,
                 self._tip_upwash, self._field,
-                self._scratch_index, self._scratch_seg, self._seg_sum,
+                self._scratch, self._seg_sum,
                 self._seg_count, self._cache_clock, self._cache_factor, self._out)
 
     def step(self, collective=0.0, cyclic_cos=0.0, cyclic_sin=0.0, hub_velocity=(0.0, 0.0, 0.0),

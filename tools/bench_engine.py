@@ -58,7 +58,7 @@ def median_step_cost(rotor: Rotor, steps: int, repeats: int, mu: float) -> float
 
 @njit(cache=True)
 def _touch_loop(steps, blades, dpsi, speed, dt, cell, grid, edge2, bins, bin_lut, x_seg, field,
-                table, scratch_index, scratch_seg, seg_sum, seg_count, cache_clock, cache_factor,
+                table, scratch, seg_sum, seg_count, cache_clock, cache_factor,
                 v_own, reversed_flow, tip_upwash, segments, radius, passage):
     """The field work of ``steps`` steps with no aerodynamics: sweep, write back, deposit."""
     hx = 0.0
@@ -73,10 +73,9 @@ def _touch_loop(steps, blades, dpsi, speed, dt, cell, grid, edge2, bins, bin_lut
                 seg_count[m] = 0
             count = _field.sweep_read(psi0, psi0 + dpsi, hx, 0.0, hx1, 0.0, cell, grid, edge2,
                                       bins, bin_lut, x_seg, field, j * dt, False, -0.7,
-                                      passage, table, 0, 0.0, 0.0, radius, scratch_index,
-                                      scratch_seg, seg_sum, seg_count, cache_clock, cache_factor)
-            _field.deposit(count, scratch_index, scratch_seg, segments, v_own, reversed_flow,
-                           tip_upwash, field)
+                                      passage, table, 0, 0.0, 0.0, radius, scratch, seg_sum,
+                                      seg_count, cache_clock, cache_factor)
+            _field.deposit(count, scratch, segments, v_own, reversed_flow, tip_upwash, field)
             total += count
         hx = hx1 - period * math.floor(hx1 / period)
     return total
@@ -92,8 +91,7 @@ def touch_cost(rotor: Rotor, steps: int, repeats: int, mu: float) -> tuple[float
     args = (cfg.blades, cfg.azimuth_step, mu * cfg.tip_speed, cfg.time_step,
             cfg.radius / cfg.cells_per_radius, rotor._grid, rotor._edge2,
             n + ntip if cfg.tip_upwash else n, rotor._bin_lut, rotor._x_seg,
-            _field.new_field(rotor._grid), rotor._table, rotor._scratch_index,
-            rotor._scratch_seg, np.zeros(n + ntip), np.zeros(n + ntip, dtype=np.int64),
+            _field.new_field(rotor._grid), rotor._table, rotor._scratch, np.zeros(n + ntip), np.zeros(n + ntip, dtype=np.int64),
             np.zeros(2 * (n + ntip)), np.zeros(2 * (n + ntip)), np.ones(n), np.zeros(n, dtype=np.int8),
             -0.1 * np.ones(ntip), n, cfg.radius, 2 * math.pi / (cfg.blades * cfg.omega))
     _touch_loop(200, *args)
