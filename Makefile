@@ -6,7 +6,7 @@ VENV   ?= .venv
 PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.installed-stamp
 
-.PHONY: run test bench venv clean
+.PHONY: run test demo bench validate venv clean
 
 venv: $(STAMP)
 
@@ -16,8 +16,14 @@ $(STAMP): setup.py setup.cfg package.xml
 	$(PY) -m pip install --quiet -e '.[ros,test,tools]'
 	touch $(STAMP)
 
+# the live node on the default preset at 8 deg collective; a status line each second
 run: $(STAMP)
-	$(VENV)/bin/lmt-demo
+	$(VENV)/bin/rotor_node --ros-args --params-file config/default.yaml \
+	  -p initial_collective_deg:=8.0
+
+# node in lockstep + collective-step scenario + recording + plots, into lmt_demo/
+demo: $(STAMP)
+	$(VENV)/bin/lmt-scenario --demo -o lmt_demo
 
 test: $(STAMP)
 	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_PYTHON_CHECK_FIELDS=1 \
@@ -25,6 +31,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) tools/bench_engine.py
+	$(PY) tools/bench_node.py
+
+validate: $(STAMP)
+	$(VENV)/bin/lmt-validate --out docs/figures
 
 clean:
 	rm -rf $(VENV) build install log *.egg-info

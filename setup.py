@@ -56,7 +56,6 @@ setup(
     maintainer_email="lmt-ros@users.noreply.github.com",
     description="Real-time local-momentum-theory rotor model for ROS 2",
     license="Apache-2.0",
-    tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "rotor_node = lmt_ros.rotor_node:main",
