@@ -489,12 +489,14 @@ class Runner:
 
     def __init__(self, sc: Scenario, ns: str = "", timeout: float = 30.0,
                  wait_recorder: bool = False, dt: Optional[float] = None,
-                 log=None):
+                 log=None, discovery_timeout: Optional[float] = None, alive=None):
         from geometry_msgs.msg import TwistStamped, WrenchStamped
         from rclpy.node import Node
         from sensor_msgs.msg import JointState
 
         self.sc, self.timeout, self.wait_recorder, self.dt_override = sc, timeout, wait_recorder, dt
+        self.discovery_timeout = timeout if discovery_timeout is None else discovery_timeout
+        self.alive = alive  # optional () -> None, raises NodeError when the node process died
         self.log = log or (lambda text: print(text, file=sys.stderr, flush=True))
         ns = "/" + ns.strip("/") if ns.strip("/") else "/"
         from rclpy.executors import SingleThreadedExecutor
@@ -533,6 +535,8 @@ class Runner:
             left = end - time.monotonic()
             if left <= 0:
                 return False
+            if self.alive is not None:
+                self.alive()
             self.executor.spin_once(timeout_sec=min(left, 0.05))
         return True
 
@@ -549,14 +553,14 @@ class Runner:
                       and all(self.node.count_subscribers(t) >= 1 for t in self.output_topics))
             return ok
 
-        if not self.spin_until(ready, self.timeout):
+        if not self.spin_until(ready, self.discovery_timeout):
             if self.pub_pitch.get_subscription_count() == 0:
                 why = f"nobody subscribes {self.pitch_topic}"
             elif self.sub.get_publisher_count() == 0:
                 why = f"nobody publishes {self.wrench_topic}"
             else:
                 why = "no recorder subscribed (--wait-recorder)"
-            raise NodeError(f"no rotor node answering after {self.timeout:g} s: {why} "
+            raise NodeError(f"no rotor node answering after {self.discovery_timeout:g} s: {why} "
                             f"(is rotor_node running in this namespace and ROS_DOMAIN_ID?)")
         # Discovery is reported a little before every endpoint has matched.
         self.spin_until(lambda: False, 0.5 if self.wait_recorder else 0.3)
@@ -682,7 +686,7 @@ def get_parameters(node, full_name: str, names: Sequence[str], timeout: float = 
         if not get.wait_for_service(timeout_sec=timeout):
             return {}
         lreq = ListParameters.Request()
-        lreq.depth = 1
+        lreq.depth = 0  # recursive (DEPTH_RECURSIVE)
         fut = client.call_async(lreq)
         rclpy.spin_until_future_complete(node, fut, executor=node.executor, timeout_sec=timeout)
         have = set(fut.result().result.names) if fut.done() and fut.result() else set(names)
@@ -712,9 +716,9 @@ def get_parameters(node, full_name: str, names: Sequence[str], timeout: float = 
 
 
 def run(sc: Scenario, ns: str = "", timeout: float = 30.0, wait_recorder: bool = False,
-        dt: Optional[float] = None, quiet: bool = False) -> dict:
+        dt: Optional[float] = None, quiet: bool = False, **kw) -> dict:
     """Run ``sc`` against the node (rclpy must be initialised); raise NodeError."""
-    runner = Runner(sc, ns=ns, timeout=timeout, wait_recorder=wait_recorder, dt=dt)
+    runner = Runner(sc, ns=ns, timeout=timeout, wait_recorder=wait_recorder, dt=dt, **kw)
     try:
         result = runner.run()
     finally:
@@ -817,7 +821,7 @@ def _default_preset() -> Optional[Path]:
 def lockstep_qos_args(ns: str, depth: int = 1000) -> list[str]:
     """``-p`` arguments that deepen the node's output queues for recording in lockstep.
 
-    The node's publishers are reliable KEEP_LAST 10 (system default).  In lockstep the
+    The node's publishers are reliable with the system-default history (keep last, shallow).  In lockstep the
     node publishes as fast as the runner answers, and when big images fill the transport a
     sample the recorder missed must be re-sent from that history; ten samples are gone in
     well under the DDS heartbeat period, so the sample would be lost for good.
@@ -826,7 +830,8 @@ def lockstep_qos_args(ns: str, depth: int = 1000) -> list[str]:
     args = []
     for topic in ("wrench", "wrench/aero", "flapping", "flapping/tip_path_plane",
                   "induced_velocity"):
-        args += ["-p", f"qos_overrides.{base}/{topic}.publisher.depth:={depth}"]
+        args += ["-p", f"qos_overrides.{base}/{topic}.publisher.history:=keep_last",
+                 "-p", f"qos_overrides.{base}/{topic}.publisher.depth:={depth}"]
     return args
 
 
@@ -911,7 +916,15 @@ def demo(args) -> int:
         rec = subprocess.Popen(rec_cmd, env=env, stdin=subprocess.DEVNULL)
         procs.append(("lmt-record", rec))
         say(f"running scenario {sc.path} ({sc.duration:g} s of model time)")
-        run(sc, ns=ns, timeout=args.timeout, wait_recorder=True, dt=args.dt)
+        def alive() -> None:
+            for name, proc in procs:
+                if proc.poll() is not None:
+                    raise NodeError(f"{name} exited with code {proc.returncode} before the "
+                                    f"scenario ended")
+
+        # The first start on a machine compiles the engine (numba), which can take a while.
+        run(sc, ns=ns, timeout=args.timeout, wait_recorder=True, dt=args.dt,
+            discovery_timeout=max(args.timeout, 600.0), alive=alive)
         time.sleep(0.3)
         rc = _stop(rec, "lmt-record")
         procs.remove(("lmt-record", rec))
