@@ -104,6 +104,10 @@ class RotorNode(Node):
         self._pitch = [float(s["initial_collective_deg"]) * _DEG,
                        float(s["initial_cyclic_cos_deg"]) * _DEG,
                        float(s["initial_cyclic_sin_deg"]) * _DEG]
+        for name, value in zip(PITCH_NAMES, self._pitch):
+            if abs(value) > self._limits[0]:
+                raise ValueError(f"initial_{name}_deg: {math.degrees(value):g} deg is beyond "
+                                 f"pitch_limit_deg = {math.degrees(self._limits[0]):g}")
         self._hub_velocity = (0.0, 0.0, 0.0)
         self._hub_rates = (0.0, 0.0, 0.0)
 

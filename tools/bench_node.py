@@ -245,7 +245,7 @@ def main(argv=None):
     rev = int(round(cfg.steps_per_revolution))
     rclpy.init()
     try:
-        res = {"preset": str(a.preset), "cpus": os.cpu_count()}
+        res = {"preset": str(a.preset), "cpus": os.cpu_count(), "loadavg_start": os.getloadavg()}
         res["engine"] = bench_engine(a.preset, 1.0 if a.quick else 3.0)
         res["latency"] = bench_latency(a.preset, a.latency_n)
         res["lockstep_rev"] = bench_lockstep_rtf(a.preset, rev, a.rtf_seconds)
@@ -254,10 +254,13 @@ def main(argv=None):
         res["cpu_image"] = bench_cpu(a.preset, a.cpu_seconds, image=True)
     finally:
         rclpy.try_shutdown()
+    res["loadavg_end"] = os.getloadavg()
 
     e, L, r1, rr = res["engine"], res["latency"], res["lockstep_1"], res["lockstep_rev"]
     c0, c1 = res["cpu"], res["cpu_image"]
-    print(f"preset {a.preset}: dt = {e['time_step_ms']:.3f} ms, {os.cpu_count()} CPUs\n")
+    print(f"preset {a.preset}: dt = {e['time_step_ms']:.3f} ms, {os.cpu_count()} CPUs, "
+          f"1-min load average {res['loadavg_start'][0]:.2f} at start, "
+          f"{res['loadavg_end'][0]:.2f} at end\n")
     print("| figure | value |")
     print("|---|---|")
     print(f"| engine alone: step cost / real-time factor | {e['step_us']:.0f} us / "
