@@ -478,7 +478,6 @@ class Rotor:
         # edge radii (m^2) and the radius at which the variable C is read
         band_edges = 1.0 + np.arange(1, ntip + 1) / cfg.cells_per_radius
         self._edge2 = (np.concatenate([self._edges, band_edges]) * cfg.radius) ** 2
-        self._bin_lut = radial_bin_table(self._edge2, n + ntip if cfg.tip_upwash else n)
         self._x_seg = np.concatenate([self._x_mid,
                                       1.0 + (np.arange(ntip) + 0.5) / cfg.cells_per_radius])
         self._grid = 2 * int(math.ceil(cfg.field_extent * cfg.cells_per_radius))
@@ -505,9 +504,7 @@ class Rotor:
         self._pitch = np.zeros(n)
         self._tip_upwash = np.zeros(ntip)
         self._field = new_field(self._grid)
-        outer = 1.0 + (cfg.tip_upwash_extent if cfg.tip_upwash else 0.0)
-        cap = scratch_capacity(cfg.azimuth_step, cfg.cells_per_radius, outer)
-        self._scratch = np.zeros(cap, dtype=np.int64)
+        self._derive_sweep_arrays()
         self._seg_sum = np.zeros(n + ntip)
         self._seg_count = np.zeros(n + ntip, dtype=np.int64)
         self._cache_clock = np.zeros(2 * (n + ntip))
@@ -564,6 +561,17 @@ class Rotor:
         par[P_TP] = 2.0 * math.pi / (cfg.blades * cfg.omega)
         par[P_SIGN] = 1.0 if cfg.rotation == "ccw" else -1.0
 
+    def _derive_sweep_arrays(self):
+        """Radial-bin table and scratch list: they depend on tip_upwash and azimuth_step."""
+        cfg = self._config
+        n = cfg.segments
+        ntip = self._tip_factor.shape[0]
+        self._bin_lut = radial_bin_table(self._edge2, n + ntip if cfg.tip_upwash else n)
+        outer = 1.0 + (cfg.tip_upwash_extent if cfg.tip_upwash else 0.0)
+        cap = scratch_capacity(cfg.azimuth_step, cfg.cells_per_radius, outer)
+        if getattr(self, "_scratch", None) is None or self._scratch.shape[0] < cap:
+            self._scratch = np.zeros(cap, dtype=np.int64)
+
     def update_config(self, config: RotorConfig) -> None:
         """Apply a new configuration from the next step on.
 
@@ -581,6 +589,7 @@ class Rotor:
         restart_field = config.attenuation != self._config.attenuation
         self._config = config
         self._fill_parameters()
+        self._derive_sweep_arrays()
         if restart_field:    # the cells' clocks change meaning (time <-> descent)
             clear_field(self._field)
 

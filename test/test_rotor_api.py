@@ -137,3 +137,16 @@ def test_valid_inputs_never_give_non_finite_outputs(collective, cyc_c, cyc_s, u,
                  "beta_dot", "c_t", "inflow_ratio"):
         assert np.all(np.isfinite(getattr(out, name))), name
     assert np.all(np.isfinite(rotor.field_image()))
+
+
+def test_update_config_of_step_and_tip_upwash_keeps_sweeping_every_cell():
+    """A larger delta psi or tip upwash switched on at run time: same result as a new rotor."""
+    changed = small(azimuth_step=math.radians(60), tip_upwash=True)
+    a = Rotor(small(azimuth_step=math.radians(10), tip_upwash=False))
+    a.update_config(changed)
+    b = Rotor(changed)
+    for _ in range(30):
+        ta = a.step(0.12).thrust
+        tb = b.step(0.12).thrust
+    assert ta == pytest.approx(tb, rel=1e-12)
+    assert np.array_equal(a.field_image(), b.field_image())
