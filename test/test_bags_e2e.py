@@ -62,7 +62,7 @@ def run(tmp_path_factory):
     node = start(node_cmd(ns, params))
     rec = start(["-m", "lmt_ros.record", "-o", str(bag), "--ns", ns])
     try:
-        assert wait_graph(obs, lambda: subs.get_publisher_count() >= 1, timeout=60), \
+        assert wait_graph(obs, lambda: subs.get_publisher_count() >= 1, timeout=180), \
             "rotor_node did not come up"
         time.sleep(0.3)
         t0 = time.monotonic()

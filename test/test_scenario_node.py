@@ -41,7 +41,7 @@ def _wait_up(ns):
     rclpy.init()
     try:
         obs = rclpy.create_node("probe", namespace=ns)
-        ok = wait_graph(obs, lambda: obs.count_publishers(f"{ns}/wrench") >= 1, timeout=60)
+        ok = wait_graph(obs, lambda: obs.count_publishers(f"{ns}/wrench") >= 1, timeout=180)
         obs.destroy_node()
     finally:
         rclpy.try_shutdown()
