@@ -169,3 +169,60 @@ def test_plot_bag_without_node_topics(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "no rotor-node topics" in err and "/chatter" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_plot_sqlite3_bag(tmp_path):
+    """A bag in rosbag2's other storage (as `ros2 bag record -s sqlite3` writes) plots too."""
+    from rclpy.serialization import serialize_message
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    from test_bags_common import fake_messages
+
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    path = tmp_path / "sq"
+    w = Writer(path, version=9, storage_plugin=StoragePlugin.SQLITE3)
+    w.open()
+    conns = {rel: w.add_connection(f"/{rel}", typ, typestore=ts)
+             for rel, typ in (("wrench", "geometry_msgs/msg/WrenchStamped"),
+                              ("pitch_cmd", "sensor_msgs/msg/JointState"))}
+    for k in range(6):
+        msgs = fake_messages(k)
+        w.write(conns["pitch_cmd"], 1000 + 10 * k, serialize_message(msgs["pitch_cmd"]))
+        w.write(conns["wrench"], 1005 + 10 * k, serialize_message(msgs["wrench"]))
+    w.close()
+    assert list(path.glob("*.db3"))
+    out = tmp_path / "r"
+    assert plot.main([str(path), "-o", str(out), "--quiet"]) == 0
+    assert len(_rows(out / "wrench.csv")) == 6 and len(_rows(out / "pitch_cmd.csv")) == 6
+    assert not (out / "flapping.csv").exists()          # absent topics: no table ...
+    assert (out / "flapping.png").is_file()              # ... but every plot, saying so
+
+
+def test_plot_realtime_time_axis(tmp_path):
+    """Real-time bag: stamps are wall time; t starts at the first output, inputs by arrival."""
+    from builtin_interfaces.msg import Time
+    from rclpy.serialization import serialize_message
+
+    from lmt_ros.bagio import NODE_TOPICS, BagWriter
+    from test_bags_common import fake_messages
+
+    epoch = 1_750_000_000_000_000_000
+    with BagWriter(tmp_path / "rt") as bag:
+        for rel in ("wrench", "pitch_cmd"):
+            bag.add(f"/{rel}", NODE_TOPICS[rel])
+        for k in range(100):                      # outputs every 10 ms, received 0.2 ms later
+            stamp = epoch + k * 10_000_000
+            m = fake_messages(k)["wrench"]
+            m.header.stamp = Time(sec=stamp // 10**9, nanosec=stamp % 10**9)
+            bag.write("/wrench", stamp + 200_000, serialize_message(m))
+        for k in range(10):                       # a command every 97 ms
+            bag.write("/pitch_cmd", epoch + k * 97_000_000 + 3_000_000,
+                      serialize_message(fake_messages(k)["pitch_cmd"]))
+    out = tmp_path / "r"
+    assert plot.main([str(tmp_path / "rt"), "-o", str(out), "--quiet"]) == 0
+    w = _rows(out / "wrench.csv")
+    assert float(w[0]["t_s"]) == 0.0 and float(w[-1]["t_s"]) == pytest.approx(0.99)
+    p = _rows(out / "pitch_cmd.csv")
+    for k, row in enumerate(p):
+        assert float(row["t_s"]) == pytest.approx(k * 0.097 + 0.003 - 0.0002, abs=1e-6)

@@ -123,3 +123,27 @@ def test_record_refuses_existing_output(tmp_path):
     rc = rec.returncode
     assert rc == 1
     assert "exists already" in err and len(err.strip().splitlines()) == 1
+
+
+def test_recorder_counts_sequence_gaps(ros, tmp_path):
+    """Transport losses show up as gaps in the publisher's sequence numbers."""
+    from geometry_msgs.msg import WrenchStamped
+    from rclpy.serialization import serialize_message
+
+    from lmt_ros.bagio import BagWriter
+    from lmt_ros.record import Recorder
+
+    pub = ros.create_publisher(WrenchStamped, "wrench", 10)
+    bag = BagWriter(tmp_path / "gaps").open()
+    rec = Recorder(ros, bag, {resolve_topic("wrench", ros.get_namespace()):
+                              "geometry_msgs/msg/WrenchStamped"}, log=lambda _: None)
+    topic = resolve_topic("wrench", ros.get_namespace())
+    assert wait_graph(ros, lambda: (rec.discover() or True) and topic in rec.subs
+                      and rec.subs[topic].get_publisher_count() == 1, timeout=10)
+    cb = rec._callback(topic, "geometry_msgs/msg/WrenchStamped")
+    data = serialize_message(WrenchStamped())
+    for seq in (1, 2, 5, 6, 9):
+        cb(data, {"received_timestamp": 10 + seq, "publication_sequence_number": seq})
+    bag.close()
+    assert rec.lost == {topic: 4} and bag.counts[topic] == 5
+    pub.destroy()
