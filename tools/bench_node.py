@@ -205,6 +205,49 @@ def bench_cpu(preset, seconds, image):
             "step_cost_us": float(diag.get("step_cost_us", "nan"))}
 
 
+def bench_flood(preset, seconds, rate=10000):
+    """Realtime node flooded with bad pitch_cmd (NaN) at ``rate`` msg/s."""
+    from lmt_core.config import RotorConfig
+    from rclpy.qos import qos_profile_sensor_data
+    from sensor_msgs.msg import JointState
+
+    dt = RotorConfig.from_yaml(preset).time_step
+    ns = f"/bench_flood_{os.getpid()}"
+    proc = start_node(preset, "diagnostics_period:=1.0", ns=ns)
+    c = Client(ns)
+    pub = c.node.create_publisher(JointState, "pitch_cmd", qos_profile_sensor_data)
+    bad = JointState()
+    bad.name = ["collective"]
+    bad.position = [float("nan")]
+    try:
+        c.wait_up(proc)
+        c.spin_until(lambda: False, 2.0)
+        n0, cpu0 = len(c.stamps), cpu_seconds(proc.pid)
+        sent = 0
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < seconds:
+            target = int((time.monotonic() - t0) * rate)
+            while sent < target:
+                pub.publish(bad)
+                sent += 1
+            c.ex.spin_once(timeout_sec=0)
+        wall = time.monotonic() - t0
+        cpu1 = cpu_seconds(proc.pid)
+        stamps = c.stamps[n0:]
+        c.diag = {}
+        c.spin_until(lambda: bool(c.diag), 3.0)
+        diag = dict(c.diag)
+    finally:
+        c.close()
+        stop_node(proc)
+    span = stamps[-1] - stamps[0]
+    return {"sent_per_s": sent / wall, "rejected_total": int(diag.get("rejected_total", -1)),
+            "rejected_per_s": int(diag.get("rejected_total", 0)) / wall,
+            "model_over_stamps": (len(stamps) - 1) * dt / span, "stamps_over_wall": span / wall,
+            "overruns": int(diag.get("overruns", -1)),
+            "cpu_percent_of_one_core": 100.0 * (cpu1 - cpu0) / wall}
+
+
 def bench_engine(preset, seconds=3.0):
     from lmt_core import Rotor
     from lmt_core.config import RotorConfig
@@ -252,6 +295,7 @@ def main(argv=None):
         res["lockstep_1"] = bench_lockstep_rtf(a.preset, 1, a.rtf_seconds)
         res["cpu"] = bench_cpu(a.preset, a.cpu_seconds, image=False)
         res["cpu_image"] = bench_cpu(a.preset, a.cpu_seconds, image=True)
+        res["flood"] = bench_flood(a.preset, a.rtf_seconds)
     finally:
         rclpy.try_shutdown()
     res["loadavg_end"] = os.getloadavg()
@@ -277,6 +321,12 @@ def main(argv=None):
           f"overruns {c0['overruns']}) |")
     print(f"| realtime CPU, + induced_velocity subscriber | {c1['cpu_percent_of_one_core']:.1f} % "
           f"of one core ({c1['images_per_s']:.1f} images/s, overruns {c1['overruns']}) |")
+    f = res["flood"]
+    print(f"| realtime under a flood of bad pitch_cmd ({f['sent_per_s']:.0f} msg/s sent) | "
+          f"{f['rejected_per_s']:.0f} msg/s taken and rejected (the rest dropped by best-effort "
+          f"DDS), model/clock {f['stamps_over_wall']:.3f}, steps lost "
+          f"{(1 - f['model_over_stamps']) * 100:.1f} %, overruns {f['overruns']}, "
+          f"CPU {f['cpu_percent_of_one_core']:.0f} % |")
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=2))
     return 0
