@@ -93,6 +93,28 @@ class RotorOutput:
     inflow_ratio: float
 
 
+@njit(cache=True, inline="always")
+def _element_kinematics(inputs, beta, beta_dot, psi, R, xb, x_mid, pitch_scale, pitch_offset,
+                        normal, pitch):
+    """Normal velocity U_P (Eq. 12) and pitch of every element of a blade at azimuth psi.
+
+    U_P = w + beta (u cos psi + v sin psi) + r (q cos psi - p sin psi) + (r - r_beta) beta'
+    (positive down through the disk), theta = theta0 s_i + o_i + theta1c cos psi + theta1s sin psi.
+    Returns the in-plane hub-velocity component along the blade's motion, u sin psi - v cos psi.
+    """
+    sp = math.sin(psi)
+    cp = math.cos(psi)
+    u = inputs[U_U]
+    v = inputs[U_V]
+    base = inputs[U_W] + beta * (u * cp + v * sp)
+    rate = inputs[U_Q] * cp - inputs[U_P] * sp
+    cyclic = inputs[U_TH1C] * cp + inputs[U_TH1S] * sp
+    for i in range(x_mid.shape[0]):
+        normal[i] = base + R * x_mid[i] * rate + R * (x_mid[i] - xb) * beta_dot
+        pitch[i] = inputs[U_TH0] * pitch_scale[i] + pitch_offset[i] + cyclic
+    return u * sp - v * cp
+
+
 @njit(cache=True)
 def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, pitch_offset, ax, a1,
              tip_factor, table,
@@ -239,19 +261,14 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
         slope = 0.0
         for k in range(b):
             psi_k = psi_now + two_pi * k / b
-            sp = math.sin(psi_k)
-            cp = math.cos(psi_k)
-            vt = u * sp - v * cp
+            vt = _element_kinematics(inputs, beta[k], beta_dot[k], psi_k, R, xb, x_mid,
+                                     pitch_scale, pitch_offset, normal, pitch)
             for i in range(n):
                 ut = om * R * x_mid[i] + vt
                 if ut <= 0.0:
                     continue
-                up = (w + beta[k] * (u * cp + v * sp) + R * x_mid[i] * (q * cp - p * sp)
-                      + R * (x_mid[i] - xb) * beta_dot[k])
-                th = (inputs[U_TH0] * pitch_scale[i] + pitch_offset[i] + inputs[U_TH1C] * cp
-                      + inputs[U_TH1S] * sp)
                 kk = half_rho_ca * ut * dr * math.cos(beta[k])
-                t0 += kk * (ut * th - up)
+                t0 += kk * (ut * pitch[i] - normal[i])
                 slope += kk
         v_uniform = uniform_velocity(t0, slope, rho, disk_area, inplane, w, v_uniform)
         st[S_VUNI] = v_uniform
@@ -260,12 +277,8 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
         psi_k = psi_now + two_pi * k / b
         sp = math.sin(psi_k)
         cp = math.cos(psi_k)
-        vt = u * sp - v * cp
-        for i in range(n):
-            normal[i] = (w + beta[k] * (u * cp + v * sp) + R * x_mid[i] * (q * cp - p * sp)
-                         + R * (x_mid[i] - xb) * beta_dot[k])
-            pitch[i] = (inputs[U_TH0] * pitch_scale[i] + pitch_offset[i] + inputs[U_TH1C] * cp
-                        + inputs[U_TH1S] * sp)
+        vt = _element_kinematics(inputs, beta[k], beta_dot[k], psi_k, R, xb, x_mid, pitch_scale,
+                                 pitch_offset, normal, pitch)
         count = 0
         if model == 0:
             for j in range(n + ntip):
