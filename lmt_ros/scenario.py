@@ -573,7 +573,8 @@ class Runner:
         info = infos[0]
         full = (info.node_namespace.rstrip("/") + "/" + info.node_name)
         return get_parameters(self.node, full, ["clock_mode", "lockstep_steps", "omega",
-                                                "azimuth_step", "azimuth_step_deg"],
+                                                "azimuth_step", "azimuth_step_deg",
+                                                "pitch_limit_deg", "speed_limit", "rate_limit"],
                               timeout=min(self.timeout, 5.0))
 
     # -- messages
@@ -614,9 +615,30 @@ class Runner:
         if mode is not None and mode != self.sc.clock_mode:
             raise NodeError(f"the node runs clock_mode {mode!r} but the scenario wants "
                             f"{self.sc.clock_mode!r}; start it with -p clock_mode:={self.sc.clock_mode}")
+        self.check_node_limits(params)
         if self.sc.clock_mode == "lockstep":
             return self._run_lockstep(self.model_step(params))
         return self._run_realtime()
+
+    def check_node_limits(self, params: dict) -> None:
+        """Refuse a scenario the node would reject (its pitch, speed and rate limits)."""
+        grid = np.linspace(0.0, self.sc.duration, max(2, int(self.sc.duration * 1000) + 1))
+        v = self.sc.sample(grid)
+        checks = []
+        if params.get("pitch_limit_deg") is not None:
+            peak = max(float(np.max(np.abs(v[c]))) for c in PITCH_CHANNELS)
+            checks.append(("pitch", peak / _DEG, float(params["pitch_limit_deg"]), "deg",
+                           "pitch_limit_deg"))
+        if params.get("speed_limit") is not None:
+            peak = float(np.max(np.sqrt(v["vx"] ** 2 + v["vy"] ** 2 + v["vz"] ** 2)))
+            checks.append(("hub speed", peak, float(params["speed_limit"]), "m/s", "speed_limit"))
+        if params.get("rate_limit") is not None:
+            peak = float(np.max(np.sqrt(v["p"] ** 2 + v["q"] ** 2 + v["r"] ** 2)))
+            checks.append(("hub rate", peak, float(params["rate_limit"]), "rad/s", "rate_limit"))
+        for what, peak, limit, unit, name in checks:
+            if peak > limit + 1e-9:
+                raise NodeError(f"{self.sc.path}: {what} reaches {peak:.4g} {unit} but the node "
+                                f"rejects more than {name} = {limit:g} {unit}")
 
     def _run_lockstep(self, dt: float) -> dict:
         n = self.sc.steps(dt)

@@ -1,5 +1,6 @@
 """lmt-scenario against a real node (tiny rotor, subprocess): it exits 1 with one line when
-the node is absent, in the other clock mode, or stops answering; real time keeps the clock."""
+the node is absent, in the other clock mode, beyond its limits, or stops answering; real time
+keeps the clock."""
 import os
 import signal
 import textwrap
@@ -29,9 +30,9 @@ def _one_error_line(err):
     return lines[0]
 
 
-def _node(tmp_path, ns, mode):
+def _node(tmp_path, ns, mode, *extra):
     params = node_params_file(TINY, f"{ns}/rotor_node", tmp_path / f"params_{mode}.yaml")
-    extra = lockstep_qos_args(ns) if mode == "lockstep" else []
+    extra = [*extra, *(lockstep_qos_args(ns) if mode == "lockstep" else [])]
     return start(["-m", "lmt_ros.rotor_node", "--ros-args", "-r", f"__ns:={ns}",
                   "--params-file", str(params), "-p", f"clock_mode:={mode}",
                   "-p", "status_log:=false", *extra])
@@ -59,7 +60,7 @@ def test_absent_node(tmp_path):
 
 def test_realtime_node(tmp_path):
     ns = f"/rt{os.getpid()}"
-    node = _node(tmp_path, ns, "realtime")
+    node = _node(tmp_path, ns, "realtime", "-p", "pitch_limit_deg:=10.0")
     try:
         _wait_up(ns)
         # a lockstep scenario refuses a realtime node
@@ -84,6 +85,13 @@ def test_realtime_node(tmp_path):
         wall = float(err.rsplit(" in ", 1)[1].split(" s")[0])
         assert 0.95 <= wall <= 1.5, err
         assert time.monotonic() - t0 >= 1.0
+        # a scenario beyond the node's own limits is refused before anything is sent
+        high = _scenario(tmp_path, "clock_mode: realtime\nduration: 0.2\n"
+                                   "initial: {collective_deg: 12}\n", "high.yaml")
+        r = start(["-m", "lmt_ros.scenario", str(high), "--ns", ns, "--timeout", "10"])
+        _, err = r.communicate(timeout=60)
+        assert r.returncode == 1
+        assert "pitch_limit_deg = 10 deg" in _one_error_line(err)
     finally:
         rc, _, nerr = stop(node, signal.SIGINT)
     assert rc == 0, nerr[-2000:]
@@ -115,3 +123,4 @@ def test_node_stops_answering(tmp_path):
     finally:
         if node.poll() is None:
             stop(node, signal.SIGKILL)
+
