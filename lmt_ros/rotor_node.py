@@ -126,7 +126,7 @@ class RotorNode(Node):
         self._waiting_clock = False
         self._rejected = {(t, k): 0 for t, kinds in REJECT_KINDS.items() for k in kinds}
         self._warned = {}                      # key -> (last warn monotonic, count since)
-        self._diag_prev = None                 # (wall, ros ns, model time, steps, step_wall, rej)
+        self._diag_prev = self._diag_snapshot()  # (wall, ros ns, model t, steps, step_wall, rej)
         self._diag_overruns = 0
         self._blade_names = [f"blade_{k}_flap" for k in range(config.blades)]
 
@@ -394,12 +394,14 @@ class RotorNode(Node):
         m.data = array.array("B", img.astype("float32", copy=False).tobytes())
         self._pub_image.publish(m)
 
+    def _diag_snapshot(self) -> tuple:
+        return (time.monotonic(), self.get_clock().now().nanoseconds, self._model_time,
+                self._steps, self._step_wall, sum(self._rejected.values()))
+
     def _on_diagnostics(self) -> None:
-        wall = time.monotonic()
-        ros_ns = self.get_clock().now().nanoseconds
-        rej_total = sum(self._rejected.values())
         prev = self._diag_prev
-        self._diag_prev = (wall, ros_ns, self._model_time, self._steps, self._step_wall, rej_total)
+        self._diag_prev = snap = self._diag_snapshot()
+        wall, ros_ns, _, _, _, rej_total = snap
         rtf = cost = float("nan")
         new_rej = 0
         if prev is not None:
@@ -476,7 +478,7 @@ class RotorNode(Node):
         self._last = None
         self._last_loads_t = -math.inf
         self._next_image_t = 0.0
-        self._diag_prev = None
+        self._diag_prev = self._diag_snapshot()
         response.success = True
         response.message = "rotor reset to its initial state, model time 0"
         self.get_logger().info(response.message)
@@ -488,7 +490,7 @@ class RotorNode(Node):
             self._paused = pause
             if not pause:
                 self._epoch_ns = None   # realtime resumes from now, no catch-up
-            self._diag_prev = None
+            self._diag_prev = self._diag_snapshot()
         response.success = True
         response.message = (f"paused at model time {self._model_time:.6f} s" if pause
                             else f"running from model time {self._model_time:.6f} s")
@@ -508,7 +510,7 @@ class RotorNode(Node):
                 # the node clock switches source: re-anchor the real-time model on it
                 self._use_sim_time = bool(p.value)
                 self._epoch_ns = None
-                self._diag_prev = None
+                self._diag_prev = self._diag_snapshot()
         try:
             for name, value in settings.items():
                 P.check_setting(name, value)
