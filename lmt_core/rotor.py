@@ -71,7 +71,8 @@ class RotorOutput:
     shaft.  ``hub_moment`` is the moment the rotor applies to the hub (x roll,
     y pitch, z the shaft-torque reaction, = -torque for a ccw rotor);
     ``torque`` is the shaft torque the rotor needs, ``power`` = torque Omega.
-    ``tip_path_plane`` = (beta0, beta1c, beta1s) of the multiblade transform.
+    ``tip_path_plane`` = (beta0, beta1c, beta1s) of the multiblade transform (two
+    blades: from the differential flap angle and its rate; one blade: beta, 0, 0).
     ``c_t`` = thrust / (rho pi R^2 (Omega R)^2); ``inflow_ratio`` the disk-mean
     lambda = (w + v0) / (Omega R).
     """
@@ -420,6 +421,15 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
     if b > 2:
         out[O_B1C] = 2.0 * b1c / b
         out[O_B1S] = 2.0 * b1s / b
+    elif b == 2:
+        # two blades: the differential angle d = (beta_0 - beta_1)/2 and its rate fix the
+        # first harmonic, d = b1c cos psi + b1s sin psi, d'/Omega = -b1c sin psi + b1s cos psi
+        d = 0.5 * (beta[0] - beta[1])
+        d_rate = 0.5 * (beta_dot[0] - beta_dot[1]) / omega
+        c0 = math.cos(psi_now)
+        s0 = math.sin(psi_now)
+        out[O_B1C] = d * c0 - d_rate * s0
+        out[O_B1S] = d * s0 + d_rate * c0
     else:
         out[O_B1C] = 0.0
         out[O_B1S] = 0.0

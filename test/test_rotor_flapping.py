@@ -145,3 +145,16 @@ def test_cw_rotor_is_the_mirror_image():
     assert np.allclose(cw.tip_path_plane, ccw.tip_path_plane, atol=1e-12)
     assert np.allclose(cw.hub_force * [1, -1, 1], ccw.hub_force, rtol=1e-9, atol=1e-9)
     assert np.allclose(cw.hub_moment * [-1, 1, -1], ccw.hub_moment, rtol=1e-9, atol=1e-9)
+
+
+def test_two_bladed_tip_path_plane_from_differential_flapping():
+    """b = 2: beta1c, beta1s from the differential angle and rate match b = 4's in forward flight."""
+    mu = 0.2
+    four = revolution_average(Rotor(flap_config()), 20, collective=THETA0,
+                              hub_velocity=(mu * 100.0, 0.0, 0.0))
+    two = revolution_average(Rotor(flap_config(blades=2, chord=SIGMA * math.pi / 2)), 20,
+                             collective=THETA0, hub_velocity=(mu * 100.0, 0.0, 0.0))
+    tpp4 = four.tip_path_plane.mean(axis=0)
+    tpp2 = two.tip_path_plane.mean(axis=0)
+    assert tpp2[1] == pytest.approx(tpp4[1], rel=0.05)
+    assert tpp2[2] == pytest.approx(tpp4[2], rel=0.1)
