@@ -147,3 +147,19 @@ def test_recorder_counts_sequence_gaps(ros, tmp_path):
     bag.close()
     assert rec.lost == {topic: 4} and bag.counts[topic] == 5
     pub.destroy()
+
+
+def test_empty_recording_is_a_valid_bag_that_plot_refuses(tmp_path, capsys):
+    from lmt_ros import plot
+
+    rec = start(["-m", "lmt_ros.record", "-o", str(tmp_path / "empty"), "--ns",
+                 f"/none{os.getpid()}", "--duration", "0.5", "--quiet"])
+    _, err = rec.communicate(timeout=60)
+    assert rec.returncode == 0, err
+    meta = yaml.safe_load((tmp_path / "empty" / "metadata.yaml").read_text())
+    info = meta["rosbag2_bagfile_information"]
+    assert info["message_count"] == 0 and info["custom_data"] is None   # as rosbag2 writes it
+    assert plot.main([str(tmp_path / "empty"), "-o", str(tmp_path / "out")]) == 1
+    msg = capsys.readouterr().err.strip()
+    assert msg.count("\n") == 0 and "holds no messages" in msg
+    assert not (tmp_path / "out").exists()
