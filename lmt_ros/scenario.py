@@ -792,8 +792,20 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _sigterm_as_interrupt() -> None:
+    """SIGTERM ends a run like Ctrl-C (and the demo stops its children)."""
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    try:
+        signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread (embedded use)
+        pass
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     args = _parser().parse_args(argv)
+    _sigterm_as_interrupt()
     if args.demo:
         return demo(args)
     if not args.scenario:
