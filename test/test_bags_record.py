@@ -72,8 +72,11 @@ def test_record_fake_publisher(ros, tmp_path, sig):
     counts = {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]}
     ns = ros.get_namespace()
     for rel in NODE_TOPICS:
-        assert counts[resolve_topic(rel, ns)] == N, (rel, counts)
-    assert meta["message_count"] == N * len(NODE_TOPICS)
+        if rel == "/diagnostics":   # absolute: another graph on this domain may add to it
+            assert counts[rel] >= N, counts
+        else:
+            assert counts[resolve_topic(rel, ns)] == N, (rel, counts)
+    assert meta["message_count"] >= N * len(NODE_TOPICS)
     for t in meta["topics_with_message_count"]:
         tm = t["topic_metadata"]
         assert tm["serialization_format"] == "cdr"
@@ -98,8 +101,8 @@ def test_record_fake_publisher(ros, tmp_path, sig):
     assert list(f[0].name) == [f"blade_{b}_flap" for b in range(FAKE_BLADES)]
     img = got[resolve_topic("induced_velocity", ns)][-1][1]
     assert bytes(img.data) == bytes(sent["induced_velocity"][-1].data)
-    d = got["/diagnostics"][3][1]
-    assert d.status[0].values[0].key == "c_t"
+    d = [m for _, m in got["/diagnostics"] if m.status and m.status[0].name.startswith("/fake")]
+    assert len(d) == N and d[3].status[0].values[0].key == "c_t"
     stamps = [t for t, _ in got[resolve_topic("pitch_cmd", ns)]]
     assert stamps == sorted(stamps) and stamps[0] > 1e18   # receive time, ns since the epoch
 
