@@ -75,9 +75,11 @@ def test_plot_replaces_an_old_report(bag, tmp_path):
 
 def test_plot_without_rotor_constants_uses_flags(tmp_path):
     bag = write_fake_bag(tmp_path / "nc", steps=5, constants=False)
+    run = plot.load_run(bag)
+    assert run.consts == {} and plot._ct(run, run.consts) is None   # nothing to compute C_T from
+    plot.write_csvs(run, tmp_path, None)
+    assert "c_t" not in _rows(tmp_path / "wrench.csv")[0]
     out = tmp_path / "r"
-    assert plot.main([str(bag), "-o", str(out), "--quiet"]) == 0
-    assert "c_t" not in _rows(out / "wrench.csv")[0]          # nothing to compute C_T from
     assert plot.main([str(bag), "-o", str(out), "--quiet", "--radius", "1", "--omega", "40",
                       "--air-density", "1.225"]) == 0
     assert float(_rows(out / "wrench.csv")[0]["c_t"]) == pytest.approx(
@@ -88,7 +90,8 @@ def test_plot_without_rotor_constants_uses_flags(tmp_path):
 
 def test_plot_namespace_selection(tmp_path):
     a = write_fake_bag(tmp_path / "a", steps=4, ns="/one")
-    assert plot.main([str(a), "-o", str(tmp_path / "ra"), "--ns", "/one", "--quiet"]) == 0
+    assert plot.load_run(a, ns="/one").wrench.topic == "/one/wrench"
+    assert plot.load_run(a).wrench.topic == "/one/wrench"
     rc = plot.main([str(a), "-o", str(tmp_path / "rb"), "--ns", "/two", "--quiet"])
     assert rc == 1 and not (tmp_path / "rb").exists()
 
