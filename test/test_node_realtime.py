@@ -6,14 +6,18 @@ from node_helpers import harness_factory, ros, stamp_ns, tiny_config  # noqa: F4
 
 
 def test_model_time_tracks_the_wall_clock_within_2_percent(harness_factory):
-    h = harness_factory()
+    # the node shares this test's thread: allow a stall of the test process to be caught up
+    # (max_lag 0.5 s) rather than dropped, so that only the node's own pace is measured
+    h = harness_factory(max_lag=0.5)
     h.wait_connected()
     dt = tiny_config().time_step
     assert h.spin_until(lambda: h.count() > 5, 5.0)
     h.spin_for(0.3)
     n0, m0, t0 = h.count(), h.node.model_time, time.monotonic()
+    d0 = len(h.msgs["diagnostics"])
     h.spin_for(5.0)
     n1, m1, t1 = h.count(), h.node.model_time, time.monotonic()
+    d1 = len(h.msgs["diagnostics"])
     rate = (m1 - m0) / (t1 - t0)
     assert abs(rate - 1.0) < 0.02, f"model time ran at {rate:.4f} x the clock"
     # every step was published (loads cap 1000 Hz > 76 steps/s), each stamped at its step
@@ -22,13 +26,13 @@ def test_model_time_tracks_the_wall_clock_within_2_percent(harness_factory):
     assert all(abs((b - a) - dt * 1e9) < 1e3 for a, b in zip(st, st[1:]))
     # stamps are on the ROS (wall) clock
     assert abs(st[-1] * 1e-9 - time.time()) < 0.5
-    assert h.node._overruns == 0
+    assert h.node._overruns == 0, h.msgs["diagnostics"][-1:]
     # image at image_rate (10 Hz model time), diagnostics at about 1 Hz
     images = [stamp_ns(m.header.stamp) * 1e-9 for m in h.msgs["induced_velocity"]]
     images = [t for t in images if st[0] * 1e-9 <= t <= st[-1] * 1e-9]
     assert abs(len(images) - 10 * (st[-1] - st[0]) * 1e-9) <= 3
     diags = h.msgs["diagnostics"]
-    assert 4 <= len(diags) <= 8
+    assert 4 <= d1 - d0 <= 6
     rtf = float(diags[-1]["real_time_factor"])
     assert abs(rtf - 1.0) < 0.05
     assert float(diags[-1]["step_cost_us"]) > 0.0
