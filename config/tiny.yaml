@@ -4,7 +4,7 @@
 /**/rotor_node:            # any namespace (ros2 run ... -r __ns:=/main_rotor)
   ros__parameters:
     radius: 1.0              # m
-    blades: 3                # b > 2, so the tip-path plane (beta1c, beta1s) is defined
+    blades: 3                # b > 2: the multiblade tip-path plane is the plain transform
     chord: 0.08              # m
     twist_deg: -8.0
     root_cutout: 0.15
