@@ -7,7 +7,11 @@ numpy + numba only; never imports ROS.  Public API:
 - :func:`solve_wing` -- fixed-wing LMT, Eqs. (1)-(6).
 - :func:`cylinder_ratio` -- attenuation coefficient C from the skewed vortex cylinder.
 """
-from .config import RotorConfig
+from . import _numba_cache
+
+_numba_cache.configure()   # before any kernel is decorated
+
+from .config import RotorConfig  # noqa: E402
 
 __all__ = ["RotorConfig", "Rotor", "RotorOutput", "solve_wing", "cylinder_ratio", "preset_path"]
 

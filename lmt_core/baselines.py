@@ -12,14 +12,17 @@ momentum (Glauert) thrust 2 rho A v sqrt(V_ip^2 + (w + v)^2): no dynamics.
 
 with M = diag(8/(3 pi), 16/(45 pi), 16/(45 pi)), L = Lt diag(1/V_T, 1/V_m, 1/V_m),
 
-    Lt = [[1/2, 0, 15 pi/64 tan(chi/2)],
+    Lt = [[1/2, 0, -15 pi/64 tan(chi/2)],
           [0, 4/(1 + cos chi), 0],
           [15 pi/64 tan(chi/2), 0, 4 cos chi/(1 + cos chi)]],
 
 V_T = sqrt(mu^2 + lam^2), V_m = (mu^2 + lam (lam + l0)) / V_T, lam = l0 + w/(Omega R).
 C_s, C_c are the first moments of the lift, sum l dr r sin psi (cos psi) over
 rho A (Omega R)^2 R, signed so that more lift on one side gives more inflow
-there.  Integrated with the implicit (backward) Euler rule, stable at any step.
+there.  Peters & HaQuang force with (C_T, -C_L, -C_M), C_M nose up, so their
+symmetric coupling 15 pi/64 tan(chi/2) becomes -t02 in the (0, 2) place here
+(with +t02 in (0, 2) the matrix stops being positive definite at chi ~ 78 deg
+and the baseline diverges in forward flight).  Integrated with the implicit (backward) Euler rule, stable at any step.
 """
 from __future__ import annotations
 
@@ -87,15 +90,13 @@ def pitt_peters_step(state, forcing_t, forcing_s, forcing_c, mu, climb_ratio, dt
     t02 = 15.0 * math.pi / 64.0 * tan_half
     t11 = 4.0 / (1.0 + cc)
     t22 = 4.0 * cc / (1.0 + cc)
-    # L^-1 = diag(V_T, V_m, V_m) Lt^-1; Lt couples (0, 2) only
-    det = t00 * t22 - t02 * t02
-    i00 = t22 / det
-    i02 = -t02 / det
-    i22 = t00 / det
-    inv00 = vt * i00
-    inv02 = vt * i02
-    inv20 = vm * i02
-    inv22 = vm * i22
+    # L^-1 = diag(V_T, V_m, V_m) Lt^-1 with Lt = [[t00, 0, -t02], [0, t11, 0], [t02, 0, t22]]:
+    # the skewed wake puts inflow at the tail (+t02 below), see the module docstring
+    det = t00 * t22 + t02 * t02
+    inv00 = vt * t22 / det
+    inv02 = vt * t02 / det
+    inv20 = -vm * t02 / det
+    inv22 = vm * t00 / det
     inv11 = vm / t11
     m0 = APPARENT_MASS / dtau
     m1 = MOMENT_MASS / dtau

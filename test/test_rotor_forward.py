@@ -81,3 +81,19 @@ def test_field_is_left_behind_in_forward_flight():
     ahead = image[: hub_row - int(1.3 * per_r)]          # rows toward +x, beyond the disk
     behind = image[hub_row + int(1.3 * per_r):]
     assert np.abs(behind).mean() > 5 * np.abs(ahead).mean()
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.18, 0.3])
+def test_pitt_peters_baseline_is_stable_in_forward_flight(mu):
+    """The skewed-wake coupling keeps L positive definite: periodic, and lambda_c > 0 (Coleman)."""
+    rotor = Rotor(forward_config(inflow_model="pitt_peters", cells_per_radius=8))
+    steps = int(round(rotor.config.steps_per_revolution))
+    speed = mu * rotor.config.tip_speed
+    revs = [rotor.run(steps, THETA0, hub_velocity=(speed, 0.0, 0.0)) for _ in range(20)]
+    assert abs(revs[-1].thrust.mean() / revs[-2].thrust.mean() - 1.0) < 0.005
+    inflow = rotor.inflow()
+    azimuth = rotor.blade_azimuths()
+    rear = inflow[np.cos(azimuth) > 0.5].mean() if np.any(np.cos(azimuth) > 0.5) else None
+    front = inflow[np.cos(azimuth) < -0.5].mean() if np.any(np.cos(azimuth) < -0.5) else None
+    if rear is not None and front is not None:
+        assert rear > front
