@@ -5,7 +5,7 @@
 # b = 4, 221 rpm, sigma = 0.062, flap hinge offset 1 ft, Lock number ~ 8);
 # twist -8.3 deg as in the paper.  Assumed: NACA 0012 sections (a = 5.73,
 # cd0 = 0.008), root cutout 0.15 R, sea-level air.
-rotor_node:
+/**/rotor_node:
   ros__parameters:
     radius: 8.53             # m
     blades: 4

@@ -8,7 +8,7 @@
 # delta psi = 5 deg, cells of R/80; lmt-validate steps the collective from 6
 # to 8 deg (at 0.75 R) in one increment.  Variable attenuation C; no tip-side
 # upwash (in hover no blade reads it).
-rotor_node:
+/**/rotor_node:
   ros__parameters:
     radius: 8.53             # m
     blades: 4

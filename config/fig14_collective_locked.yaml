@@ -7,7 +7,7 @@
 # 221 rpm, so sigma = 0.0467), a = 5.73, root cutout 0.15 R, cells of R/80;
 # lmt-validate steps the collective from 0 to 8 deg in one increment
 # starting from still air.
-rotor_node:
+/**/rotor_node:
   ros__parameters:
     radius: 8.53             # m
     blades: 3

@@ -8,7 +8,7 @@
 # flapping locked (steady hover: coning only tilts the lift by cos beta0 >
 # 0.998; locked keeps the case identical to the BEMT reference), field cells
 # of R/40 (the axisymmetric steady state does not depend on the cell size).
-rotor_node:
+/**/rotor_node:
   ros__parameters:
     radius: 1.0              # m
     blades: 2

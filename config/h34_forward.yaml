@@ -9,7 +9,7 @@
 # cutout 0.15 R, sea-level air; the flight condition (collective 8 deg at
 # 0.75 R, shaft level, V = 0.18 Omega R) is set by lmt-validate, not here --
 # the paper's trim (shaft tilt, cyclic) of the flight test is not in the text.
-rotor_node:
+/**/rotor_node:
   ros__parameters:
     radius: 8.53             # m
     blades: 4

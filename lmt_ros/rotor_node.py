@@ -54,9 +54,11 @@ _WARN_PERIOD = 1.0  # s, throttle of rejection / overrun warnings
 _isfinite = math.isfinite
 _DEG = math.pi / 180.0
 
-#: reliable, deep, keep-last: lockstep inputs (no command may be lost)
+#: reliable, deep, keep-last: lockstep inputs and outputs (no command or sample may be lost)
 LOCKSTEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                           reliability=ReliabilityPolicy.RELIABLE)
+LOCKSTEP_IMAGE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
+                                reliability=ReliabilityPolicy.RELIABLE)
 
 
 def _stamp(ns: int) -> Time:
@@ -132,7 +134,10 @@ class RotorNode(Node):
 
         # -- publishers (reliable, system default; overridable) -----------------
         qo = QoSOverridingOptions.with_default_policies()
-        pub = qos_profile_system_default
+        # lockstep runs as fast as commands come: a deep history so that a recorder
+        # that falls behind for a moment loses nothing (images: shallower, 0.4 MB each)
+        pub = LOCKSTEP_QOS if self._mode == "lockstep" else qos_profile_system_default
+        pub_image = LOCKSTEP_IMAGE_QOS if self._mode == "lockstep" else qos_profile_system_default
         self._pub_wrench = self.create_publisher(WrenchStamped, "wrench", pub,
                                                  qos_overriding_options=qo)
         self._pub_aero = self.create_publisher(WrenchStamped, "wrench/aero", pub,
@@ -141,7 +146,7 @@ class RotorNode(Node):
                                                qos_overriding_options=qo)
         self._pub_tpp = self.create_publisher(Vector3Stamped, "flapping/tip_path_plane", pub,
                                               qos_overriding_options=qo)
-        self._pub_image = self.create_publisher(Image, "induced_velocity", pub,
+        self._pub_image = self.create_publisher(Image, "induced_velocity", pub_image,
                                                 qos_overriding_options=qo)
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._pub_clock = None
