@@ -102,7 +102,7 @@ def test_presets_load_and_say_where_they_come_from(name):
     assert text.startswith("#") and "Source" in text and "Assumed" in text
     import yaml
 
-    params = yaml.safe_load(text)["rotor_node"]["ros__parameters"]
+    params = yaml.safe_load(text)["/**/rotor_node"]["ros__parameters"]   # any namespace
     known = set(FIELD_SPECS) | {a + "_deg" for a in ANGLE_FIELDS}
     assert set(params) <= known
     RotorConfig.from_yaml(path)
