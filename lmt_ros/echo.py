@@ -17,17 +17,13 @@ import importlib
 import math
 import sys
 
-#: topic (relative to the node's namespace) -> message type
+from .bagio import NODE_TOPICS
+
+#: topic (relative to the node's namespace) -> message type: the node's topics
+#: (bagio's table, shared with the recorder), /diagnostics and /clock also by short name
 KNOWN = {
-    "pitch_cmd": "sensor_msgs/msg/JointState",
-    "hub_rates": "geometry_msgs/msg/TwistStamped",
-    "wrench": "geometry_msgs/msg/WrenchStamped",
-    "wrench/aero": "geometry_msgs/msg/WrenchStamped",
-    "flapping": "sensor_msgs/msg/JointState",
-    "flapping/tip_path_plane": "geometry_msgs/msg/Vector3Stamped",
-    "induced_velocity": "sensor_msgs/msg/Image",
-    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
-    "diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+    **NODE_TOPICS,
+    "diagnostics": NODE_TOPICS["/diagnostics"],
     "/clock": "rosgraph_msgs/msg/Clock",
     "clock": "rosgraph_msgs/msg/Clock",
 }
