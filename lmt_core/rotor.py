@@ -43,13 +43,13 @@ from .flapping import newmark_step
 __all__ = ["Rotor", "RotorOutput"]
 
 # ---- parameter vector ------------------------------------------------------
-(P_R, P_B, P_CHORD, P_IDEAL, P_XR, P_OMEGA, P_A, P_CD0, P_RHO, P_XB, P_KB, P_PRECONE, P_I, P_M,
- P_S, P_FLAP, P_DPSI, P_DT, P_CELL, P_GRID, P_CPR, P_NTIP, P_OUTER, P_VARIABLE, P_C_FIXED,
- P_TIPUP, P_V0MOM, P_MODEL, P_DAMP, P_TP, P_SIGN, N_PAR) = range(32)
+(P_R, P_B, P_CHORD, P_XR, P_OMEGA, P_A, P_CD0, P_RHO, P_XB, P_KB, P_PRECONE, P_I, P_M,
+ P_S, P_FLAP, P_DPSI, P_DT, P_CELL, P_GRID, P_NTIP, P_VARIABLE, P_C_FIXED,
+ P_TIPUP, P_V0MOM, P_MODEL, P_DAMP, P_TP, P_SIGN, N_PAR) = range(29)
 
 # ---- state vector ----------------------------------------------------------
 (S_T, S_PSI, S_HEAD, S_HX, S_HY, S_DESC, S_V0, S_VUNI, S_PP0, S_PPS, S_PPC, S_PPREV, S_QPREV,
- S_STEPS, S_CHI, S_C, S_FT, S_FS, S_FC, N_STATE) = range(20)
+ S_STEPS, S_FT, S_FS, S_FC, N_STATE) = range(18)
 
 # ---- output vector ---------------------------------------------------------
 (O_TIME, O_AZ, O_THRUST, O_THRUST_AERO, O_FX, O_FY, O_FZ, O_FXA, O_FYA, O_FZA, O_MX, O_MY, O_MZ,
@@ -219,8 +219,6 @@ def _advance(par, st, inputs, edges, edge2, bin_lut, x_mid, x_seg, pitch_scale, 
     if c_const < 1e-12:
         c_const = 1e-12
     log_c = math.log(c_const)
-    st[S_CHI] = chi
-    st[S_C] = c_const
     # wind azimuth in the air frame: the blade azimuth that points downstream
     heading_mid = 0.5 * (head_prev + head_now)
     if inplane > 0.0:
@@ -548,7 +546,6 @@ class Rotor:
         par[P_R] = cfg.radius
         par[P_B] = cfg.blades
         par[P_CHORD] = cfg.chord
-        par[P_IDEAL] = 1.0 if cfg.twist_law == "ideal" else 0.0
         # pitch of segment i: theta0 * scale_i + offset_i (+ cyclic)
         if cfg.twist_law == "ideal":
             self._pitch_scale[:] = 0.75 / self._x_mid
@@ -572,7 +569,6 @@ class Rotor:
         par[P_DT] = cfg.time_step
         par[P_CELL] = cfg.radius / cfg.cells_per_radius
         par[P_GRID] = self._grid
-        par[P_CPR] = cfg.cells_per_radius
         par[P_NTIP] = self._tip_factor.shape[0]
         par[P_VARIABLE] = 1.0 if cfg.attenuation == "variable" else 0.0
         par[P_C_FIXED] = cfg.attenuation_constant if cfg.attenuation_constant is not None else -1.0
